@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(sslrl VERSION 0.1.0 DESCRIPTION "Reinforcement-learned soccer skills for the RoboCup SSL" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SSLRL_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(SSLRL_BUILD_BENCHMARKS "Build the standalone Google Benchmark executable" ${PROJECT_IS_TOP_LEVEL})
+option(SSLRL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(SSLRL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Flags every sslrl target gets. -ffp-contract=off keeps results bit-identical whether or
+# not the compiler would fuse multiply-adds, which the determinism tests rely on.
+add_library(sslrl_options INTERFACE)
+add_library(sslrl::options ALIAS sslrl_options)
+target_compile_options(sslrl_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -ffp-contract=off
+  $<$<BOOL:${SSLRL_WARNINGS_AS_ERRORS}>:-Werror>)
+if(SSLRL_SANITIZE)
+  target_compile_options(sslrl_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(sslrl_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+
+# Layers, bottom up (docs/architecture.md): arrows point down only.
+add_subdirectory(src/sim)
+add_subdirectory(src/rl)
+add_subdirectory(bench)
+add_subdirectory(src/app)
+
+if(SSLRL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs the Debian packages sslrl needs to build and test. Idempotent: a package that is
+# already installed is skipped, and apt-get runs only when something is missing.
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  libeigen3-dev          # rl: matrices of the MLP
+  libtomlplusplus-dev    # app: scene and experiment configs
+  libcli11-dev           # app: command line
+  libspdlog-dev libfmt-dev
+  nlohmann-json3-dev     # app: --json outputs
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  SUDO=sudo
+else
+  SUDO=
+fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,1 @@
+# rl: MLP, back-propagation, TD value iteration, Q-learning. Knows no soccer.

@@ -1,0 +1,649 @@
+#include "sim/step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sslrl::sim {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Gap left between bodies after a push-out, so the next sweep starts outside.
+constexpr double kSkin = 1e-7;  // m
+// Impacts slower than this are contacts, not collisions worth an event.
+constexpr double kEventSpeed = 0.01;  // m/s
+
+// Per-sub-step scratch shared by the stages; lives on the stack of step().
+struct Scratch {
+  std::array<Vec2, kMaxRobots> start_pos;  // m, robot centres at the start of the sub-step
+  std::array<double, kMaxRobots> cos_h;    // heading cosines after the motion stage
+  std::array<double, kMaxRobots> sin_h;
+  std::uint32_t armed = 0;                 // bit i: robot i's kicker may fire in this sub-step
+};
+
+void push_unique(StepEvents& events, const Event& e) {
+  for (const Event& x : events) {
+    if (x.type == e.type && x.collision == e.collision && x.robot == e.robot &&
+        x.other == e.other) {
+      return;
+    }
+  }
+  events.push(e);
+}
+
+// ---------------------------------------------------------------------------------------
+// Robot body geometry: a circle of radius R cut by the flat kicker plate at u = d.
+
+struct BodyContact {
+  double dist;  // m, from the body surface to the point (negative inside)
+  Vec2 normal;  // field frame, unit, from the body toward the point
+  bool front;   // the closest surface is the flat plate
+};
+
+// Signed distance from the robot body to a point given relative to the robot centre.
+BodyContact body_contact(const Model& m, double c, double s, Vec2 rel) {
+  const double R = m.robot.radius;
+  const double d = m.robot.front_distance;
+  const double hw = m.front_half_width;
+  const double u = c * rel.x + s * rel.y;   // forward
+  const double w = -s * rel.x + c * rel.y;  // left
+  const double len = std::sqrt(u * u + w * w);
+  Vec2 n_local{1.0, 0.0};
+  double dist;
+  bool front = false;
+  if (u > d) {
+    if (std::abs(w) <= hw) {
+      dist = u - d;
+      front = true;
+    } else if (R * u <= d * len) {
+      // The radial projection lands on the arc behind the plate.
+      dist = len - R;
+      n_local = {u / len, w / len};
+    } else {
+      const Vec2 diff{u - d, w - std::copysign(hw, w)};
+      const double dl = norm(diff);
+      dist = dl;
+      n_local = dl > 0.0 ? diff / dl : Vec2{1.0, 0.0};
+    }
+  } else if (len >= R) {
+    dist = len - R;
+    n_local = {u / len, w / len};
+  } else {
+    // Inside: the nearer of the plate and the arc.
+    const double to_plate = u - d;
+    const double to_arc = len - R;
+    if (to_plate > to_arc) {
+      dist = to_plate;
+      front = true;
+    } else {
+      dist = to_arc;
+      n_local = len > 0.0 ? Vec2{u / len, w / len} : Vec2{1.0, 0.0};
+    }
+  }
+  return {dist, rotate(n_local, c, s), front};
+}
+
+// ---------------------------------------------------------------------------------------
+// Stage: robots follow their commands under limits.
+
+void move_robots(const Model& m, State& state, const Commands& commands, double h,
+                 Scratch& scratch) {
+  const RobotParams& rp = m.robot;
+  const double dv_max = rp.max_acceleration * h;
+  const double dw_max = rp.max_angular_acceleration * h;
+  for (int i = 0; i < state.num_robots; ++i) {
+    RobotState& r = state.robots[i];
+    const RobotCommand& cmd = commands.robot[i];
+    scratch.start_pos[i] = r.pos;
+    Vec2 target = cmd.velocity;
+    if (cmd.frame == VelocityFrame::robot) target = rotate(target, r.heading);
+    const double speed = norm(target);
+    if (speed > rp.max_speed) target *= rp.max_speed / speed;
+    // The velocity error shrinks at most by the acceleration limit, along its own direction.
+    Vec2 dv = target - r.vel;
+    const double dv_len = norm(dv);
+    if (dv_len > dv_max) dv *= dv_max / dv_len;
+    const Vec2 v_new = r.vel + dv;
+    r.pos += (r.vel + v_new) * (0.5 * h);  // exact for constant acceleration
+    r.vel = v_new;
+
+    const double w_target = std::clamp(cmd.omega, -rp.max_angular_speed, rp.max_angular_speed);
+    const double w_new = r.omega + std::clamp(w_target - r.omega, -dw_max, dw_max);
+    r.heading = wrap_angle(r.heading + (r.omega + w_new) * (0.5 * h));
+    r.omega = w_new;
+    scratch.cos_h[i] = std::cos(r.heading);
+    scratch.sin_h[i] = std::sin(r.heading);
+    r.kicker_recharge = std::max(0.0, r.kicker_recharge - h);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Stage: robots against robots, walls and goals. Robots are circles here (the flat front
+// matters for the ball, not for robot-robot contacts).
+
+// Closest point of segment ab to p.
+Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
+  const Vec2 ab = b - a;
+  const double t = std::clamp(dot(p - a, ab) / norm_sq(ab), 0.0, 1.0);
+  return a + ab * t;
+}
+
+void resolve_robots(const Model& m, State& state, StepEvents& events) {
+  const RobotParams& rp = m.robot;
+  const double R = rp.radius;
+  const int n = state.num_robots;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      RobotState& a = state.robots[i];
+      RobotState& b = state.robots[j];
+      const Vec2 d = b.pos - a.pos;
+      const double dist_sq = norm_sq(d);
+      if (dist_sq >= 4.0 * R * R) continue;
+      const double dist = std::sqrt(dist_sq);
+      const Vec2 normal = dist > 0.0 ? d / dist : Vec2{1.0, 0.0};
+      // Equal masses: each moves half the overlap, and the impulse conserves momentum.
+      const double overlap = 2.0 * R - dist;
+      a.pos -= normal * (0.5 * overlap + kSkin);
+      b.pos += normal * (0.5 * overlap + kSkin);
+      const double vn = dot(b.vel - a.vel, normal);
+      if (vn < 0.0) {
+        const double impulse = -(1.0 + rp.robot_restitution) * vn * 0.5;  // per unit mass
+        a.vel -= normal * impulse;
+        b.vel += normal * impulse;
+        if (-vn > kEventSpeed) {
+          Event e;
+          e.type = EventType::collision;
+          e.collision = CollisionKind::robot_robot;
+          e.robot = static_cast<std::int8_t>(i);
+          e.other = static_cast<std::int8_t>(j);
+          e.where = a.pos + normal * R;
+          e.speed = -vn;
+          push_unique(events, e);
+        }
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    RobotState& r = state.robots[i];
+    bool hit = false;
+    double impact = 0.0;
+    // Boundary walls: axis-aligned, the robot stays inside.
+    const Vec2 lo = m.wall_min + Vec2{R, R};
+    const Vec2 hi = m.wall_max - Vec2{R, R};
+    if (r.pos.x < lo.x) { r.pos.x = lo.x; impact = std::max(impact, -r.vel.x); r.vel.x = std::max(0.0, r.vel.x); hit = true; }
+    if (r.pos.x > hi.x) { r.pos.x = hi.x; impact = std::max(impact, r.vel.x); r.vel.x = std::min(0.0, r.vel.x); hit = true; }
+    if (r.pos.y < lo.y) { r.pos.y = lo.y; impact = std::max(impact, -r.vel.y); r.vel.y = std::max(0.0, r.vel.y); hit = true; }
+    if (r.pos.y > hi.y) { r.pos.y = hi.y; impact = std::max(impact, r.vel.y); r.vel.y = std::min(0.0, r.vel.y); hit = true; }
+    // Goal walls and posts.
+    if (std::abs(r.pos.x) > 0.5 * m.field.length - R - m.field.goal_wall_thickness) {
+      for (const Segment& seg : m.obstacles()) {
+        const Vec2 c = closest_on_segment(seg.a, seg.b, r.pos);
+        const Vec2 d = r.pos - c;
+        const double reach = R + seg.half_thickness;
+        const double dist_sq = norm_sq(d);
+        if (dist_sq >= reach * reach) continue;
+        const double dist = std::sqrt(dist_sq);
+        const Vec2 normal = dist > 0.0 ? d / dist : Vec2{-std::copysign(1.0, r.pos.x), 0.0};
+        r.pos = c + normal * (reach + kSkin);
+        const double vn = dot(r.vel, normal);
+        if (vn < 0.0) {
+          r.vel -= normal * vn;
+          impact = std::max(impact, -vn);
+        }
+        hit = true;
+      }
+    }
+    if (hit && impact > kEventSpeed) {
+      Event e;
+      e.type = EventType::collision;
+      e.collision = CollisionKind::robot_wall;
+      e.robot = static_cast<std::int8_t>(i);
+      e.where = r.pos;
+      e.speed = impact;
+      push_unique(events, e);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Stage: the ball under friction, with continuous collision.
+
+enum class HitKind { none, wall, goal, robot };
+
+struct Hit {
+  double f = kInf;  // fraction of the sweep at first contact
+  HitKind kind = HitKind::none;
+  Vec2 normal;      // from the obstacle toward the ball
+  int robot = -1;
+  bool front = false;
+  bool wall_x = false;  // wall hit: the x wall (else the y wall)
+};
+
+// First time a point moving p0 + f * dp, f in [0, 1], comes within `radius` of the capsule
+// core segment ab. Starting inside does not count (the push-out pass handles it).
+void sweep_capsule(Vec2 p0, Vec2 dp, Vec2 a, Vec2 b, double radius, Hit& hit) {
+  const Vec2 ab = b - a;
+  const double len = norm(ab);
+  const Vec2 e = ab / len;
+  const Vec2 n = perp(e);
+  const double s0 = dot(p0 - a, n);
+  const double ds = dot(dp, n);
+  for (double sign : {1.0, -1.0}) {
+    if (sign * s0 > radius && sign * ds < 0.0) {
+      const double f = (sign * radius - s0) / ds;
+      if (f >= 0.0 && f <= 1.0 && f < hit.f) {
+        const double along = dot(p0 + dp * f - a, e);
+        if (along >= 0.0 && along <= len) {
+          hit.f = f;
+          hit.kind = HitKind::goal;
+          hit.normal = n * sign;
+        }
+      }
+    }
+  }
+  const double qa = norm_sq(dp);
+  if (qa <= 0.0) return;
+  for (Vec2 c : {a, b}) {
+    const Vec2 mc = p0 - c;
+    const double qb = dot(mc, dp);
+    const double qc = norm_sq(mc) - radius * radius;
+    if (qc <= 0.0 || qb >= 0.0) continue;
+    const double disc = qb * qb - qa * qc;
+    if (disc < 0.0) continue;
+    const double f = (-qb - std::sqrt(disc)) / qa;
+    if (f >= 0.0 && f <= 1.0 && f < hit.f) {
+      hit.f = f;
+      hit.kind = HitKind::goal;
+      hit.normal = (mc + dp * f) / radius;
+    }
+  }
+}
+
+// First contact of the ball with a moving robot body, by conservative advancement on the
+// exact distance to the body (the robot moves linearly in the sweep; its heading is the one
+// at the end of the sub-step, the push-out pass covers the rotation).
+void sweep_robot(const Model& m, const Scratch& scratch, const RobotState& r, int index,
+                 Vec2 p0, Vec2 dp, Hit& hit) {
+  const double rb = m.ball.radius;
+  const Vec2 q0 = scratch.start_pos[index];
+  const Vec2 rel0 = p0 - q0;
+  const Vec2 drel = dp - (r.pos - q0);
+  const double reach = m.robot.radius + rb;
+  // Broad phase: closest approach of the relative path to the robot centre.
+  const double dd = norm_sq(drel);
+  const double f_close = dd > 0.0 ? std::clamp(-dot(rel0, drel) / dd, 0.0, 1.0) : 0.0;
+  if (norm_sq(rel0 + drel * f_close) > reach * reach) return;
+  const double speed = std::sqrt(dd);
+  double f = 0.0;
+  for (int iter = 0; iter < 48; ++iter) {
+    const BodyContact c = body_contact(m, scratch.cos_h[index], scratch.sin_h[index], rel0 + drel * f);
+    const double gap = c.dist - rb;
+    if (gap < 1e-9) {
+      if (iter == 0) return;  // already touching: the push-out pass decides
+      if (f < hit.f) {
+        hit.f = f;
+        hit.kind = HitKind::robot;
+        hit.normal = c.normal;
+        hit.robot = index;
+        hit.front = c.front;
+      }
+      return;
+    }
+    if (speed <= 0.0) return;
+    f += gap / speed;
+    if (f > 1.0 || f >= hit.f) return;
+  }
+}
+
+void sweep_walls(const Model& m, Vec2 p0, Vec2 dp, Hit& hit) {
+  const double rb = m.ball.radius;
+  const Vec2 lo = m.wall_min + Vec2{rb, rb};
+  const Vec2 hi = m.wall_max - Vec2{rb, rb};
+  const Vec2 p1 = p0 + dp;
+  auto axis = [&](double p, double d, double end, double low, double high, bool is_x) {
+    double f = kInf;
+    double nsign = 0.0;
+    if (end > high && d > 0.0 && p <= high) {
+      f = (high - p) / d;
+      nsign = -1.0;
+    } else if (end < low && d < 0.0 && p >= low) {
+      f = (low - p) / d;
+      nsign = 1.0;
+    }
+    if (f < hit.f) {
+      hit.f = f;
+      hit.kind = HitKind::wall;
+      hit.normal = is_x ? Vec2{nsign, 0.0} : Vec2{0.0, nsign};
+      hit.wall_x = is_x;
+    }
+  };
+  axis(p0.x, dp.x, p1.x, lo.x, hi.x, true);
+  axis(p0.y, dp.y, p1.y, lo.y, hi.y, false);
+}
+
+// The ball leaves a kick along the robot heading at the kick speed, plus the share of its
+// incoming velocity (relative to the robot) the kicker keeps: all of the tangential part
+// and a reflected share of the normal part (grSim's kicker model). The result is capped at
+// the rule limit.
+void kick(const Model& m, State& state, int index, const RobotCommand& cmd, StepEvents& events,
+          const Scratch& scratch) {
+  RobotState& r = state.robots[index];
+  BallState& b = state.ball;
+  const KickerParams& k = m.kicker;
+  const Vec2 head{scratch.cos_h[index], scratch.sin_h[index]};
+  const Vec2 side = perp(head);
+  const Vec2 rel_v = b.vel - r.vel;
+  const double vn = dot(rel_v, head);
+  const double vt = dot(rel_v, side);
+  double ks = cmd.kick_speed > 0.0 ? cmd.kick_speed : k.default_kick_speed;
+  ks = std::min(ks, k.max_kick_speed);
+  Vec2 out = r.vel + head * (ks + k.normal_share * std::max(0.0, -vn)) + side * (k.tangential_share * vt);
+  const double speed = norm(out);
+  if (speed > k.max_kick_speed) out *= k.max_kick_speed / speed;
+  b.vel = out;
+  b.roll_speed = m.ball.slide_to_roll_ratio * norm(out);
+  // Start the ball just clear of the plate so its first sweep begins outside the body.
+  const double u = dot(b.pos - r.pos, head);
+  const double clear = m.robot.front_distance + m.ball.radius + kSkin;
+  if (u < clear) b.pos += head * (clear - u);
+  r.kicker_recharge = k.recharge_time;
+  Event e;
+  e.type = EventType::kick;
+  e.robot = static_cast<std::int8_t>(index);
+  e.where = b.pos;
+  e.speed = norm(out);
+  events.push(e);
+}
+
+bool kicker_ready(const State& state, const Scratch& scratch, int index) {
+  return ((scratch.armed >> index) & 1u) != 0 && state.robots[index].kicker_recharge <= 0.0;
+}
+
+// Reflects the ball off a robot body at contact normal n (relative to the body's surface
+// velocity there). The robot is taken as infinitely heavy next to the ball (2 kg vs 46 g).
+void bounce_off_robot(const Model& m, State& state, int index, Vec2 n, bool front,
+                      StepEvents& events) {
+  const RobotState& r = state.robots[index];
+  BallState& b = state.ball;
+  const Vec2 arm = b.pos - r.pos;
+  const Vec2 surface_v = r.vel + perp(arm) * r.omega;
+  const Vec2 rel = b.vel - surface_v;
+  const double vn = dot(rel, n);
+  if (vn >= 0.0) return;
+  const Vec2 vt = rel - n * vn;
+  const Vec2 rel_out = vt * (1.0 - m.ball.robot_tangential_damping) - n * (m.ball.robot_restitution * vn);
+  b.vel = surface_v + rel_out;
+  b.roll_speed = m.ball.slide_to_roll_ratio * norm(b.vel);
+  if (-vn > kEventSpeed) {
+    Event e;
+    e.type = EventType::collision;
+    e.collision = CollisionKind::ball_robot;
+    e.robot = static_cast<std::int8_t>(index);
+    e.front = front ? 1 : 0;
+    e.where = b.pos - n * m.ball.radius;
+    e.speed = -vn;
+    push_unique(events, e);
+  }
+}
+
+void bounce_off_static(const Model& m, BallState& b, Vec2 n, CollisionKind kind,
+                       StepEvents& events) {
+  const double vn = dot(b.vel, n);
+  if (vn >= 0.0) return;
+  b.vel -= n * ((1.0 + m.ball.wall_restitution) * vn);
+  if (-vn > kEventSpeed) {
+    Event e;
+    e.type = EventType::collision;
+    e.collision = kind;
+    e.where = b.pos - n * m.ball.radius;
+    e.speed = -vn;
+    push_unique(events, e);
+  }
+}
+
+bool near_goals(const Model& m, Vec2 p0, Vec2 p1) {
+  const double reach = 0.5 * m.field.length - m.field.goal_wall_thickness - m.ball.radius;
+  return std::max(std::abs(p0.x), std::abs(p1.x)) > reach;
+}
+
+// Moves the ball out of anything it overlaps (a robot that turned or drove into it, a
+// wall it was placed against) and gives it the velocity of the surface pushing it.
+void push_out(const Model& m, State& state, const Commands& commands, const Scratch& scratch,
+              StepEvents& events) {
+  BallState& b = state.ball;
+  const double rb = m.ball.radius;
+  for (int i = 0; i < state.num_robots; ++i) {
+    const RobotState& r = state.robots[i];
+    const Vec2 rel = b.pos - r.pos;
+    const double reach = m.robot.radius + rb;
+    if (norm_sq(rel) >= reach * reach) continue;
+    const BodyContact c = body_contact(m, scratch.cos_h[i], scratch.sin_h[i], rel);
+    if (c.dist >= rb) continue;
+    b.pos += c.normal * (rb - c.dist + kSkin);
+    if (c.front && kicker_ready(state, scratch, i) && in_kickable_area(m, r, b.pos)) {
+      kick(m, state, i, commands.robot[i], events, scratch);
+    } else {
+      bounce_off_robot(m, state, i, c.normal, c.front, events);
+    }
+  }
+  if (near_goals(m, b.pos, b.pos)) {
+    for (const Segment& seg : m.obstacles()) {
+      const Vec2 c = closest_on_segment(seg.a, seg.b, b.pos);
+      const Vec2 d = b.pos - c;
+      const double reach = rb + seg.half_thickness;
+      const double dist_sq = norm_sq(d);
+      if (dist_sq >= reach * reach) continue;
+      const double dist = std::sqrt(dist_sq);
+      const Vec2 n = dist > 0.0 ? d / dist : Vec2{-std::copysign(1.0, b.pos.x), 0.0};
+      b.pos = c + n * (reach + kSkin);
+      bounce_off_static(m, b, n, CollisionKind::ball_goal, events);
+    }
+  }
+  const Vec2 lo = m.wall_min + Vec2{rb, rb};
+  const Vec2 hi = m.wall_max - Vec2{rb, rb};
+  if (b.pos.x < lo.x) { b.pos.x = lo.x; bounce_off_static(m, b, {1, 0}, CollisionKind::ball_wall, events); }
+  if (b.pos.x > hi.x) { b.pos.x = hi.x; bounce_off_static(m, b, {-1, 0}, CollisionKind::ball_wall, events); }
+  if (b.pos.y < lo.y) { b.pos.y = lo.y; bounce_off_static(m, b, {0, 1}, CollisionKind::ball_wall, events); }
+  if (b.pos.y > hi.y) { b.pos.y = hi.y; bounce_off_static(m, b, {0, -1}, CollisionKind::ball_wall, events); }
+}
+
+void move_ball(const Model& m, State& state, const Commands& commands, double h,
+               Scratch& scratch, StepEvents& events) {
+  BallState& b = state.ball;
+  double remaining = h;
+  // A few contacts per sub-step at most (a ball squeezed between a robot and a wall).
+  for (int iter = 0; iter < 4 && remaining > 0.0; ++iter) {
+    const BallState end = ball_free_flight(m.ball, b, remaining);
+    const Vec2 p0 = b.pos;
+    const Vec2 dp = end.pos - p0;
+    Hit hit;
+    sweep_walls(m, p0, dp, hit);
+    if (near_goals(m, p0, end.pos)) {
+      for (const Segment& seg : m.obstacles()) {
+        sweep_capsule(p0, dp, seg.a, seg.b, m.ball.radius + seg.half_thickness, hit);
+      }
+    }
+    for (int i = 0; i < state.num_robots; ++i) sweep_robot(m, scratch, state.robots[i], i, p0, dp, hit);
+    if (hit.kind == HitKind::none) {
+      b = end;
+      break;
+    }
+    // Contact: the ball is at the hit point with its velocity interpolated over the sweep.
+    const double f = hit.f;
+    b.pos = p0 + dp * f;
+    b.vel = b.vel + (end.vel - b.vel) * f;
+    for (int i = 0; i < state.num_robots; ++i) {
+      scratch.start_pos[i] += (state.robots[i].pos - scratch.start_pos[i]) * f;
+    }
+    switch (hit.kind) {
+      case HitKind::wall:
+        bounce_off_static(m, b, hit.normal, CollisionKind::ball_wall, events);
+        break;
+      case HitKind::goal:
+        bounce_off_static(m, b, hit.normal, CollisionKind::ball_goal, events);
+        break;
+      case HitKind::robot:
+        if (hit.front && kicker_ready(state, scratch, hit.robot) &&
+            in_kickable_area(m, state.robots[hit.robot], b.pos)) {
+          kick(m, state, hit.robot, commands.robot[hit.robot], events, scratch);
+        } else {
+          bounce_off_robot(m, state, hit.robot, hit.normal, hit.front, events);
+        }
+        break;
+      case HitKind::none:
+        break;
+    }
+    remaining *= (1.0 - f);
+  }
+  push_out(m, state, commands, scratch, events);
+}
+
+// Stage: armed kickers fire when their break-beam sees the ball.
+void fire_kickers(const Model& m, State& state, const Commands& commands, Scratch& scratch,
+                  StepEvents& events) {
+  if (scratch.armed == 0) return;
+  for (int i = 0; i < state.num_robots; ++i) {
+    if (!kicker_ready(state, scratch, i)) continue;
+    if (in_kickable_area(m, state.robots[i], state.ball.pos)) {
+      kick(m, state, i, commands.robot[i], events, scratch);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Once per control step.
+
+void apply_rules(const Model& m, State& state, StepEvents& events) {
+  const BallState& b = state.ball;
+  const double rb = m.ball.radius;
+  const double half_l = 0.5 * m.field.length;
+  const double half_w = 0.5 * m.field.width;
+  const std::int8_t side = b.pos.x > 0.0 ? 1 : -1;
+  const bool over_goal_line = std::abs(b.pos.x) > half_l + rb;
+  const bool between_posts = std::abs(b.pos.y) < 0.5 * m.field.goal_width;
+  if (over_goal_line && between_posts) {
+    if (state.ball_in_goal == 0) {
+      state.ball_in_goal = side;
+      Event e;
+      e.type = EventType::goal;
+      e.side = side;
+      e.where = b.pos;
+      e.speed = norm(b.vel);
+      events.push(e);
+    }
+  } else {
+    const bool outside = over_goal_line || std::abs(b.pos.y) > half_w + rb;
+    if (outside && state.ball_out == 0) {
+      state.ball_out = 1;
+      Event e;
+      e.type = EventType::ball_out;
+      e.side = over_goal_line ? side : std::int8_t{0};
+      e.where = b.pos;
+      e.speed = norm(b.vel);
+      events.push(e);
+    }
+    if (!outside) {
+      state.ball_out = 0;
+      if (std::abs(b.pos.x) <= half_l - rb) state.ball_in_goal = 0;
+    }
+  }
+  const int max_steps = m.timing.max_steps;
+  if (max_steps > 0 && state.timed_out == 0 && state.step >= static_cast<std::uint64_t>(max_steps)) {
+    state.timed_out = 1;
+    Event e;
+    e.type = EventType::timeout;
+    e.where = b.pos;
+    events.push(e);
+  }
+}
+
+void record_history(State& state) {
+  state.history_head = static_cast<std::uint8_t>((state.history_head + 1) % kHistoryFrames);
+  state.ball_history[state.history_head] = BallRecord{state.ball.pos, state.ball.vel};
+}
+
+}  // namespace
+
+BallState ball_free_flight(const BallParams& p, const BallState& b, double h) {
+  BallState out = b;
+  double speed = norm(b.vel);
+  if (speed <= 0.0) {
+    out.vel = {};
+    return out;
+  }
+  const Vec2 dir = b.vel / speed;
+  double travelled = 0.0;
+  double t = h;
+  // Sliding: until the speed falls to the rolling speed.
+  if (speed > b.roll_speed && p.sliding_deceleration > 0.0) {
+    const double t_slide = (speed - b.roll_speed) / p.sliding_deceleration;
+    const double ts = std::min(t, t_slide);
+    travelled += speed * ts - 0.5 * p.sliding_deceleration * ts * ts;
+    speed -= p.sliding_deceleration * ts;
+    t -= ts;
+    if (ts == t_slide) speed = std::min(speed, b.roll_speed);
+  }
+  if (t > 0.0 && speed > 0.0) {
+    const double a = p.rolling_deceleration;
+    const double t_roll = a > 0.0 ? speed / a : kInf;
+    if (t_roll <= t) {
+      travelled += 0.5 * speed * t_roll;
+      speed = 0.0;
+    } else {
+      travelled += speed * t - 0.5 * a * t * t;
+      speed -= a * t;
+    }
+  }
+  out.pos = b.pos + dir * travelled;
+  out.vel = dir * speed;
+  out.roll_speed = std::min(b.roll_speed, speed);
+  return out;
+}
+
+double ball_stopping_distance(const BallParams& p, const BallState& b) {
+  const double speed = norm(b.vel);
+  const double roll = std::min(speed, b.roll_speed);
+  double d = 0.0;
+  if (speed > roll) d += (speed * speed - roll * roll) / (2.0 * p.sliding_deceleration);
+  if (roll > 0.0) d += roll * roll / (2.0 * p.rolling_deceleration);
+  return d;
+}
+
+bool in_kickable_area(const Model& m, const RobotState& r, Vec2 ball_pos) {
+  const double c = std::cos(r.heading);
+  const double s = std::sin(r.heading);
+  const Vec2 rel = ball_pos - r.pos;
+  const double u = c * rel.x + s * rel.y;
+  const double w = -s * rel.x + c * rel.y;
+  const double d = m.robot.front_distance;
+  return u >= d && u <= d + m.ball.radius + m.kicker.kickable_depth &&
+         std::abs(w) <= m.kicker.kickable_half_width;
+}
+
+StepEvents step(const Model& m, State& state, const Commands& commands) {
+  StepEvents events;
+  Scratch scratch;
+  std::uint32_t auto_armed = 0;
+  std::uint32_t now_armed = 0;
+  for (int i = 0; i < state.num_robots; ++i) {
+    if (commands.robot[i].kick == KickMode::auto_kick) auto_armed |= 1u << i;
+    if (commands.robot[i].kick == KickMode::kick_now) now_armed |= 1u << i;
+  }
+  const double h = m.sub_dt;
+  for (int sub = 0; sub < m.timing.substeps; ++sub) {
+    // An explicit kick looks at the ball once, at the start of the step; auto-kick watches
+    // the break-beam through every sub-step.
+    scratch.armed = auto_armed | (sub == 0 ? now_armed : 0u);
+    move_robots(m, state, commands, h, scratch);
+    resolve_robots(m, state, events);
+    move_ball(m, state, commands, h, scratch, events);
+    fire_kickers(m, state, commands, scratch, events);
+  }
+  ++state.step;
+  apply_rules(m, state, events);
+  record_history(state);
+  return events;
+}
+
+}  // namespace sslrl::sim

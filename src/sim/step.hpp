@@ -1,0 +1,30 @@
+#pragma once
+// Advances the world by one control step (model.timing.dt). The stages, in order, for each
+// of model.timing.substeps sub-steps (each a function in step.cpp):
+//   move_robots:      commands -> velocity under acceleration and speed limits -> poses
+//   resolve_robots:   robot-robot impulses, robots against walls and goals
+//   move_ball:        friction (slide, roll) with continuous collision against robots
+//                     (flat front included), goal posts and walls; kicks on contact
+//   fire_kickers:     break-beam check of the kickable area for armed kickers
+// then once per control step:
+//   apply_rules:      goal, ball out, timeout -> events
+//   record_history:   the ball for delayed observers
+// Same model, state and commands give bit-identical results.
+
+#include "sim/commands.hpp"
+#include "sim/model.hpp"
+#include "sim/state.hpp"
+
+namespace sslrl::sim {
+
+StepEvents step(const Model& model, State& state, const Commands& commands);
+
+// Ball free flight: position and velocity after `h` seconds of friction alone (closed form).
+BallState ball_free_flight(const BallParams& ball, const BallState& b, double h);
+// Closed-form stopping distance of a free ball, for tests and planners.
+double ball_stopping_distance(const BallParams& ball, const BallState& b);
+
+// True if the ball centre `ball_pos` is inside the kickable area of robot `r`.
+bool in_kickable_area(const Model& model, const RobotState& r, Vec2 ball_pos);
+
+}  // namespace sslrl::sim

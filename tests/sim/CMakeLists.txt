@@ -1,0 +1,12 @@
+sslrl_add_test_suite(sim_tests
+  SOURCES
+    model_test.cpp
+    state_test.cpp
+    step_test.cpp
+    ball_test.cpp
+    robot_test.cpp
+    kicker_test.cpp
+    rules_test.cpp
+    observe_test.cpp
+    determinism_test.cpp
+  LIBS sslrl::sim)
