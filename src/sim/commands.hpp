@@ -2,7 +2,10 @@
 // What the robots are told to do for one control step, and what happened during it.
 
 #include <array>
+#include <algorithm>
 #include <cstdint>
+#include <new>
+#include <type_traits>
 
 #include "sim/state.hpp"
 #include "sim/vec2.hpp"
@@ -44,10 +47,11 @@ enum class CollisionKind : std::uint8_t {
   robot_wall,    // a robot ran into a wall or goal
 };
 
+// Built with designated initializers, e.g. Event{.type = EventType::goal, .side = 1}.
 struct Event {
   EventType type = EventType::kick;
-  CollisionKind collision = CollisionKind::none;
-  std::int8_t robot = -1;      // robot index involved (kicker, or first robot of a collision)
+  CollisionKind collision = CollisionKind::none;  // for type == collision
+  std::int8_t robot = -1;      // robot index involved (kicker, first robot of a collision)
   std::int8_t other = -1;      // second robot of a robot-robot collision
   std::int8_t side = 0;        // goal / ball_out: +1 the +x goal line side, -1 the -x side, 0 touch line
   std::uint8_t front = 0;      // ball_robot: 1 if the ball met the flat kicker plate
@@ -56,35 +60,54 @@ struct Event {
 };
 
 // The events of one control step. Fixed capacity: a step records at most kMaxEvents;
-// `dropped` counts what did not fit (collisions first, since they repeat).
-struct StepEvents {
+// `dropped` counts what did not fit. The slots are raw storage, constructed on push, so an
+// uneventful step (most of them) costs nothing here.
+class StepEvents {
+ public:
   static constexpr int kMaxEvents = 16;
-  std::array<Event, kMaxEvents> items{};
-  std::int32_t count = 0;
-  std::int32_t dropped = 0;
+
+  StepEvents() {}  // NOLINT: the slots stay unconstructed on purpose
+  StepEvents(const StepEvents& o) : count_(o.count_), dropped_(o.dropped_) {
+    std::copy(o.begin(), o.end(), data());
+  }
+  StepEvents& operator=(const StepEvents& o) {
+    count_ = o.count_;
+    dropped_ = o.dropped_;
+    std::copy(o.begin(), o.end(), data());
+    return *this;
+  }
 
   void push(const Event& e) {
-    if (count < kMaxEvents) {
-      items[count++] = e;
+    if (count_ < kMaxEvents) {
+      ::new (static_cast<void*>(data() + count_)) Event(e);
+      ++count_;
     } else {
-      ++dropped;
+      ++dropped_;
     }
   }
-  bool has(EventType type) const {
-    for (int i = 0; i < count; ++i) {
-      if (items[i].type == type) return true;
-    }
-    return false;
-  }
+  int size() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  int dropped() const { return dropped_; }
+  const Event& operator[](int i) const { return data()[i]; }
+  const Event* begin() const { return data(); }
+  const Event* end() const { return data() + count_; }
+  bool has(EventType type) const { return find(type) != nullptr; }
   const Event* find(EventType type) const {
-    for (int i = 0; i < count; ++i) {
-      if (items[i].type == type) return &items[i];
+    for (const Event& e : *this) {
+      if (e.type == type) return &e;
     }
     return nullptr;
   }
-  const Event* begin() const { return items.data(); }
-  const Event* end() const { return items.data() + count; }
+
+ private:
+  Event* data() { return std::launder(reinterpret_cast<Event*>(storage_)); }
+  const Event* data() const { return std::launder(reinterpret_cast<const Event*>(storage_)); }
+
+  alignas(Event) unsigned char storage_[kMaxEvents * sizeof(Event)];
+  std::int32_t count_ = 0;
+  std::int32_t dropped_ = 0;
 };
+static_assert(std::is_trivially_destructible_v<Event>);
 
 const char* to_string(EventType type);
 const char* to_string(CollisionKind kind);

@@ -16,10 +16,18 @@ constexpr double kEventSpeed = 0.01;  // m/s
 
 // Per-sub-step scratch shared by the stages; lives on the stack of step().
 struct Scratch {
-  std::array<Vec2, kMaxRobots> start_pos;  // m, robot centres at the start of the sub-step
-  std::array<double, kMaxRobots> cos_h;    // heading cosines after the motion stage
-  std::array<double, kMaxRobots> sin_h;
+  // m, robot centres at the start of the sub-step (plain doubles: no per-step zeroing)
+  double start_x[kMaxRobots];
+  double start_y[kMaxRobots];
+  double cos_h[kMaxRobots];                // heading cosines after the motion stage
+  double sin_h[kMaxRobots];
   std::uint32_t armed = 0;                 // bit i: robot i's kicker may fire in this sub-step
+
+  Vec2 start(int i) const { return {start_x[i], start_y[i]}; }
+  void set_start(int i, Vec2 p) {
+    start_x[i] = p.x;
+    start_y[i] = p.y;
+  }
 };
 
 void push_unique(StepEvents& events, const Event& e) {
@@ -95,7 +103,7 @@ void move_robots(const Model& m, State& state, const Commands& commands, double 
   for (int i = 0; i < state.num_robots; ++i) {
     RobotState& r = state.robots[i];
     const RobotCommand& cmd = commands.robot[i];
-    scratch.start_pos[i] = r.pos;
+    scratch.set_start(i, r.pos);
     Vec2 target = cmd.velocity;
     if (cmd.frame == VelocityFrame::robot) target = rotate(target, r.heading);
     const double speed = norm(target);
@@ -152,14 +160,12 @@ void resolve_robots(const Model& m, State& state, StepEvents& events) {
         a.vel -= normal * impulse;
         b.vel += normal * impulse;
         if (-vn > kEventSpeed) {
-          Event e;
-          e.type = EventType::collision;
-          e.collision = CollisionKind::robot_robot;
-          e.robot = static_cast<std::int8_t>(i);
-          e.other = static_cast<std::int8_t>(j);
-          e.where = a.pos + normal * R;
-          e.speed = -vn;
-          push_unique(events, e);
+          push_unique(events, Event{.type = EventType::collision,
+                                    .collision = CollisionKind::robot_robot,
+                                    .robot = static_cast<std::int8_t>(i),
+                                    .other = static_cast<std::int8_t>(j),
+                                    .where = a.pos + normal * R,
+                                    .speed = -vn});
         }
       }
     }
@@ -195,13 +201,12 @@ void resolve_robots(const Model& m, State& state, StepEvents& events) {
       }
     }
     if (hit && impact > kEventSpeed) {
-      Event e;
-      e.type = EventType::collision;
-      e.collision = CollisionKind::robot_wall;
-      e.robot = static_cast<std::int8_t>(i);
-      e.where = r.pos;
-      e.speed = impact;
-      push_unique(events, e);
+      push_unique(events, Event{.type = EventType::collision,
+                                .collision = CollisionKind::robot_wall,
+                                .robot = static_cast<std::int8_t>(i),
+                                .other = -1,
+                                .where = r.pos,
+                                .speed = impact});
     }
   }
 }
@@ -266,7 +271,7 @@ void sweep_capsule(Vec2 p0, Vec2 dp, Vec2 a, Vec2 b, double radius, Hit& hit) {
 void sweep_robot(const Model& m, const Scratch& scratch, const RobotState& r, int index,
                  Vec2 p0, Vec2 dp, Hit& hit) {
   const double rb = m.ball.radius;
-  const Vec2 q0 = scratch.start_pos[index];
+  const Vec2 q0 = scratch.start(index);
   const Vec2 rel0 = p0 - q0;
   const Vec2 drel = dp - (r.pos - q0);
   const double reach = m.robot.radius + rb;
@@ -348,12 +353,25 @@ void kick(const Model& m, State& state, int index, const RobotCommand& cmd, Step
   const double clear = m.robot.front_distance + m.ball.radius + kSkin;
   if (u < clear) b.pos += head * (clear - u);
   r.kicker_recharge = k.recharge_time;
-  Event e;
-  e.type = EventType::kick;
-  e.robot = static_cast<std::int8_t>(index);
-  e.where = b.pos;
-  e.speed = norm(out);
-  events.push(e);
+  events.push(Event{.type = EventType::kick,
+                    .robot = static_cast<std::int8_t>(index),
+                    .other = -1,
+                    .where = b.pos,
+                    .speed = norm(out)});
+}
+
+bool kickable(const Model& m, const Scratch& scratch, const RobotState& r, int index, Vec2 p) {
+  const Vec2 rel = p - r.pos;
+  const double reach = m.robot.front_distance + m.ball.radius + m.kicker.kickable_depth +
+                       m.kicker.kickable_half_width;
+  if (norm_sq(rel) > reach * reach) return false;
+  const double c = scratch.cos_h[index];
+  const double s = scratch.sin_h[index];
+  const double u = c * rel.x + s * rel.y;
+  const double w = -s * rel.x + c * rel.y;
+  const double d = m.robot.front_distance;
+  return u >= d && u <= d + m.ball.radius + m.kicker.kickable_depth &&
+         std::abs(w) <= m.kicker.kickable_half_width;
 }
 
 bool kicker_ready(const State& state, const Scratch& scratch, int index) {
@@ -376,14 +394,13 @@ void bounce_off_robot(const Model& m, State& state, int index, Vec2 n, bool fron
   b.vel = surface_v + rel_out;
   b.roll_speed = m.ball.slide_to_roll_ratio * norm(b.vel);
   if (-vn > kEventSpeed) {
-    Event e;
-    e.type = EventType::collision;
-    e.collision = CollisionKind::ball_robot;
-    e.robot = static_cast<std::int8_t>(index);
-    e.front = front ? 1 : 0;
-    e.where = b.pos - n * m.ball.radius;
-    e.speed = -vn;
-    push_unique(events, e);
+    push_unique(events, Event{.type = EventType::collision,
+                              .collision = CollisionKind::ball_robot,
+                              .robot = static_cast<std::int8_t>(index),
+                              .other = -1,
+                              .front = static_cast<std::uint8_t>(front ? 1 : 0),
+                              .where = b.pos - n * m.ball.radius,
+                              .speed = -vn});
   }
 }
 
@@ -393,12 +410,12 @@ void bounce_off_static(const Model& m, BallState& b, Vec2 n, CollisionKind kind,
   if (vn >= 0.0) return;
   b.vel -= n * ((1.0 + m.ball.wall_restitution) * vn);
   if (-vn > kEventSpeed) {
-    Event e;
-    e.type = EventType::collision;
-    e.collision = kind;
-    e.where = b.pos - n * m.ball.radius;
-    e.speed = -vn;
-    push_unique(events, e);
+    push_unique(events, Event{.type = EventType::collision,
+                              .collision = kind,
+                              .robot = -1,
+                              .other = -1,
+                              .where = b.pos - n * m.ball.radius,
+                              .speed = -vn});
   }
 }
 
@@ -421,7 +438,7 @@ void push_out(const Model& m, State& state, const Commands& commands, const Scra
     const BodyContact c = body_contact(m, scratch.cos_h[i], scratch.sin_h[i], rel);
     if (c.dist >= rb) continue;
     b.pos += c.normal * (rb - c.dist + kSkin);
-    if (c.front && kicker_ready(state, scratch, i) && in_kickable_area(m, r, b.pos)) {
+    if (c.front && kicker_ready(state, scratch, i) && kickable(m, scratch, r, i, b.pos)) {
       kick(m, state, i, commands.robot[i], events, scratch);
     } else {
       bounce_off_robot(m, state, i, c.normal, c.front, events);
@@ -474,7 +491,7 @@ void move_ball(const Model& m, State& state, const Commands& commands, double h,
     b.pos = p0 + dp * f;
     b.vel = b.vel + (end.vel - b.vel) * f;
     for (int i = 0; i < state.num_robots; ++i) {
-      scratch.start_pos[i] += (state.robots[i].pos - scratch.start_pos[i]) * f;
+      scratch.set_start(i, scratch.start(i) + (state.robots[i].pos - scratch.start(i)) * f);
     }
     switch (hit.kind) {
       case HitKind::wall:
@@ -485,7 +502,7 @@ void move_ball(const Model& m, State& state, const Commands& commands, double h,
         break;
       case HitKind::robot:
         if (hit.front && kicker_ready(state, scratch, hit.robot) &&
-            in_kickable_area(m, state.robots[hit.robot], b.pos)) {
+            kickable(m, scratch, state.robots[hit.robot], hit.robot, b.pos)) {
           kick(m, state, hit.robot, commands.robot[hit.robot], events, scratch);
         } else {
           bounce_off_robot(m, state, hit.robot, hit.normal, hit.front, events);
@@ -505,7 +522,7 @@ void fire_kickers(const Model& m, State& state, const Commands& commands, Scratc
   if (scratch.armed == 0) return;
   for (int i = 0; i < state.num_robots; ++i) {
     if (!kicker_ready(state, scratch, i)) continue;
-    if (in_kickable_area(m, state.robots[i], state.ball.pos)) {
+    if (kickable(m, scratch, state.robots[i], i, state.ball.pos)) {
       kick(m, state, i, commands.robot[i], events, scratch);
     }
   }
@@ -525,23 +542,23 @@ void apply_rules(const Model& m, State& state, StepEvents& events) {
   if (over_goal_line && between_posts) {
     if (state.ball_in_goal == 0) {
       state.ball_in_goal = side;
-      Event e;
-      e.type = EventType::goal;
-      e.side = side;
-      e.where = b.pos;
-      e.speed = norm(b.vel);
-      events.push(e);
+      events.push(Event{.type = EventType::goal,
+                        .robot = -1,
+                        .other = -1,
+                        .side = side,
+                        .where = b.pos,
+                        .speed = norm(b.vel)});
     }
   } else {
     const bool outside = over_goal_line || std::abs(b.pos.y) > half_w + rb;
     if (outside && state.ball_out == 0) {
       state.ball_out = 1;
-      Event e;
-      e.type = EventType::ball_out;
-      e.side = over_goal_line ? side : std::int8_t{0};
-      e.where = b.pos;
-      e.speed = norm(b.vel);
-      events.push(e);
+      events.push(Event{.type = EventType::ball_out,
+                        .robot = -1,
+                        .other = -1,
+                        .side = over_goal_line ? side : std::int8_t{0},
+                        .where = b.pos,
+                        .speed = norm(b.vel)});
     }
     if (!outside) {
       state.ball_out = 0;
@@ -551,10 +568,7 @@ void apply_rules(const Model& m, State& state, StepEvents& events) {
   const int max_steps = m.timing.max_steps;
   if (max_steps > 0 && state.timed_out == 0 && state.step >= static_cast<std::uint64_t>(max_steps)) {
     state.timed_out = 1;
-    Event e;
-    e.type = EventType::timeout;
-    e.where = b.pos;
-    events.push(e);
+    events.push(Event{.type = EventType::timeout, .robot = -1, .other = -1, .where = b.pos});
   }
 }
 

@@ -36,7 +36,7 @@ TEST(Step, BallAtRestNearNothingStaysPut) {
   const Model m = make_model(FieldPreset::div_b);
   State s = make_state(1);
   place_ball(m, s, {1.0, -1.0}, {});
-  for (int i = 0; i < 100; ++i) EXPECT_EQ(step(m, s, Commands{}).count, 0);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(step(m, s, Commands{}).size(), 0);
   EXPECT_EQ(s.ball.pos, (Vec2{1.0, -1.0}));
 }
 
