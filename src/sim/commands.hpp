@@ -20,7 +20,7 @@ enum class VelocityFrame : std::uint8_t {
 enum class KickMode : std::uint8_t {
   none,       // the kicker stays quiet; a ball at the plate is only touched
   auto_kick,  // armed: fires as soon as the ball is in the kickable area (break-beam)
-  kick_now,   // fires during this step if the ball is in the kickable area, else nothing
+  kick_now,   // fires if the ball is in the kickable area during the step's first sub-step
 };
 
 struct RobotCommand {

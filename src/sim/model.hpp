@@ -58,7 +58,6 @@ struct RobotParams {
   double max_angular_speed = 10.0;      // rad/s
   double max_angular_acceleration = 50.0;  // rad/s^2
   double robot_restitution = 0.0;       // robot-robot, normal speed kept (0: plastic)
-  // Half-width of the flat front: the chord of the body circle at front_distance.
 };
 
 struct KickerParams {

@@ -2,7 +2,9 @@
 // The simulator's random generator: xoshiro256** (Blackman and Vigna), seeded by splitmix64.
 // Written here rather than taken from <random> because State must stay small and trivially
 // copyable (std::mt19937_64 is 2.5 KB), and because the standard distributions are not
-// specified bit for bit: our normal() is, so results are identical on every platform.
+// specified bit for bit: ours are, so a seed gives the same numbers with any standard library
+// (normal() calls std::log and std::cos, so across different libm builds it may differ in the
+// last bit; the same binary and libm always agree).
 
 #include <cmath>
 #include <cstdint>

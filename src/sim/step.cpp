@@ -19,7 +19,7 @@ struct Scratch {
   // m, robot centres at the start of the sub-step (plain doubles: no per-step zeroing)
   double start_x[kMaxRobots];
   double start_y[kMaxRobots];
-  double cos_h[kMaxRobots];                // heading cosines after the motion stage
+  double cos_h[kMaxRobots];                // heading of the robots, kept current by move_robots
   double sin_h[kMaxRobots];
   std::uint32_t armed = 0;                 // bit i: robot i's kicker may fire in this sub-step
 
@@ -95,6 +95,20 @@ BodyContact body_contact(const Model& m, double c, double s, Vec2 rel) {
 // ---------------------------------------------------------------------------------------
 // Stage: robots follow their commands under limits.
 
+// cos and sin of a small angle (|x| < 0.1 rad: a sub-step's turn) by their Taylor series;
+// the truncation error is below 2e-12 there, and the arithmetic is plain IEEE, so it is as
+// deterministic as the rest of the step and much cheaper than a libm sincos.
+void small_angle_cos_sin(double x, double& c, double& s) {
+  if (std::abs(x) >= 0.1) {
+    c = std::cos(x);
+    s = std::sin(x);
+    return;
+  }
+  const double x2 = x * x;
+  c = 1.0 - x2 * (0.5 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0)));
+  s = x * (1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0))));
+}
+
 void move_robots(const Model& m, State& state, const Commands& commands, double h,
                  Scratch& scratch) {
   const RobotParams& rp = m.robot;
@@ -104,8 +118,11 @@ void move_robots(const Model& m, State& state, const Commands& commands, double 
     RobotState& r = state.robots[i];
     const RobotCommand& cmd = commands.robot[i];
     scratch.set_start(i, r.pos);
+    // scratch.cos_h/sin_h hold the heading at the start of this sub-step.
+    const double c0 = scratch.cos_h[i];
+    const double s0 = scratch.sin_h[i];
     Vec2 target = cmd.velocity;
-    if (cmd.frame == VelocityFrame::robot) target = rotate(target, r.heading);
+    if (cmd.frame == VelocityFrame::robot) target = rotate(target, c0, s0);
     const double speed = norm(target);
     if (speed > rp.max_speed) target *= rp.max_speed / speed;
     // The velocity error shrinks at most by the acceleration limit, along its own direction.
@@ -118,10 +135,15 @@ void move_robots(const Model& m, State& state, const Commands& commands, double 
 
     const double w_target = std::clamp(cmd.omega, -rp.max_angular_speed, rp.max_angular_speed);
     const double w_new = r.omega + std::clamp(w_target - r.omega, -dw_max, dw_max);
-    r.heading = wrap_angle(r.heading + (r.omega + w_new) * (0.5 * h));
+    const double turn = (r.omega + w_new) * (0.5 * h);
     r.omega = w_new;
-    scratch.cos_h[i] = std::cos(r.heading);
-    scratch.sin_h[i] = std::sin(r.heading);
+    if (turn != 0.0) {
+      r.heading = wrap_angle(r.heading + turn);
+      double ct, st;
+      small_angle_cos_sin(turn, ct, st);
+      scratch.cos_h[i] = c0 * ct - s0 * st;
+      scratch.sin_h[i] = s0 * ct + c0 * st;
+    }
     r.kicker_recharge = std::max(0.0, r.kicker_recharge - h);
   }
 }
@@ -375,7 +397,9 @@ bool kickable(const Model& m, const Scratch& scratch, const RobotState& r, int i
 }
 
 bool kicker_ready(const State& state, const Scratch& scratch, int index) {
-  return ((scratch.armed >> index) & 1u) != 0 && state.robots[index].kicker_recharge <= 0.0;
+  // The recharge counts down in sub-steps; the tolerance absorbs the round-off of that sum so
+  // a kicker is ready after exactly ceil(recharge_time / sub_dt) sub-steps.
+  return ((scratch.armed >> index) & 1u) != 0 && state.robots[index].kicker_recharge <= 1e-9;
 }
 
 // Reflects the ball off a robot body at contact normal n (relative to the body's surface
@@ -644,10 +668,15 @@ StepEvents step(const Model& m, State& state, const Commands& commands) {
     if (commands.robot[i].kick == KickMode::auto_kick) auto_armed |= 1u << i;
     if (commands.robot[i].kick == KickMode::kick_now) now_armed |= 1u << i;
   }
+  // Heading trigonometry once per control step; the sub-steps rotate it incrementally.
+  for (int i = 0; i < state.num_robots; ++i) {
+    scratch.cos_h[i] = std::cos(state.robots[i].heading);
+    scratch.sin_h[i] = std::sin(state.robots[i].heading);
+  }
   const double h = m.sub_dt;
   for (int sub = 0; sub < m.timing.substeps; ++sub) {
-    // An explicit kick looks at the ball once, at the start of the step; auto-kick watches
-    // the break-beam through every sub-step.
+    // An explicit kick looks for the ball in the first sub-step only; auto-kick watches the
+    // break-beam through every sub-step.
     scratch.armed = auto_armed | (sub == 0 ? now_armed : 0u);
     move_robots(m, state, commands, h, scratch);
     resolve_robots(m, state, events);

@@ -46,12 +46,16 @@ TEST(Determinism, DifferentSeedGivesDifferentHash) {
   EXPECT_NE(random_run_hash(42), random_run_hash(43));
 }
 
+constexpr std::uint64_t kFirstOutputOfSeed0 = 0x99ec5f36cb75f2b4ULL;
+
 TEST(Rng, SequenceIsFixedForASeed) {
   // Pinned values: a change of generator changes every learned result, so make it loud.
   Rng r = Rng::from_seed(0);
   const std::uint64_t first = r.next();
   Rng again = Rng::from_seed(0);
   EXPECT_EQ(again.next(), first);
+  // xoshiro256** seeded through splitmix64 from 0: the first output, fixed forever.
+  EXPECT_EQ(first, kFirstOutputOfSeed0);
   double lo = 1.0, hi = 0.0;
   for (int i = 0; i < 10000; ++i) {
     const double u = r.uniform();
