@@ -41,6 +41,8 @@ find_package(Threads REQUIRED)
 # Layers, bottom up (docs/architecture.md): arrows point down only.
 add_subdirectory(src/sim)
 add_subdirectory(src/rl)
+add_subdirectory(src/skills)
+add_subdirectory(src/tasks)
 add_subdirectory(bench)
 add_subdirectory(src/app)
 

@@ -9,4 +9,6 @@ endfunction()
 
 add_subdirectory(sim)
 add_subdirectory(rl)
+add_subdirectory(skills)
+add_subdirectory(tasks)
 add_subdirectory(app)

@@ -1,1 +1,29 @@
-# app
+# app: the command-line front door (sslrl sim|bench ...). The library holds everything but
+# main() so the tests can drive scene loading and the commands directly.
+add_library(sslrl_app_lib STATIC
+  atomic_file.cpp
+  bench_command.cpp
+  model_params.cpp
+  option_values.cpp
+  run.cpp
+  scene.cpp
+  sim_command.cpp
+  trajectory_json.cpp
+  version.cpp)
+add_library(sslrl::app ALIAS sslrl_app_lib)
+target_include_directories(sslrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(sslrl_app_lib
+  PUBLIC sslrl::sim CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
+  PRIVATE sslrl::options tomlplusplus::tomlplusplus)
+# Multi-config generators have no CMAKE_BUILD_TYPE; the generator expression covers both.
+target_compile_definitions(sslrl_app_lib PRIVATE
+  SSLRL_VERSION="${PROJECT_VERSION}"
+  SSLRL_BUILD_TYPE="$<IF:$<CONFIG:>,unknown,$<CONFIG>>")
+
+add_executable(sslrl main.cpp)
+target_link_libraries(sslrl PRIVATE sslrl_app_lib sslrl::options)
+# The benchmark cases (bench/) register themselves from static initialisers, so their object
+# files are linked in whole; `sslrl bench` runs whatever is there.
+if(TARGET sslrl_bench_cases)
+  target_link_libraries(sslrl PRIVATE sslrl_bench_cases)
+endif()

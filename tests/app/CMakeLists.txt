@@ -1,1 +1,17 @@
-# app tests
+sslrl_add_test_suite(app_tests
+  SOURCES
+    atomic_file_test.cpp
+    bench_command_test.cpp
+    main_test.cpp
+    model_params_test.cpp
+    option_values_test.cpp
+    run_test.cpp
+    scene_test.cpp
+    sim_command_test.cpp
+    trajectory_json_test.cpp
+  LIBS sslrl_app_lib)
+# main_test.cpp runs the real binary as a subprocess; scene tests read the shipped example.
+target_compile_definitions(app_tests PRIVATE
+  SSLRL_BINARY="$<TARGET_FILE:sslrl>"
+  SSLRL_EXAMPLE_SCENE="${PROJECT_SOURCE_DIR}/src/app/scenes/example_shot.toml")
+add_dependencies(app_tests sslrl)

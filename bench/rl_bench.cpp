@@ -1,0 +1,127 @@
+// Benchmarks of the learning layer: the MLP forward pass and back-propagation at the sizes
+// the soccer tasks use (8 features, 20 hidden neurons), and the per-control-step cost of the
+// learners on the toy chain, where the environment is nearly free so the numbers are the
+// learner's own overhead. No main: bench/CMakeLists.txt links benchmark_main.
+
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "rl/backprop.hpp"
+#include "rl/chain_env.hpp"
+#include "rl/mlp.hpp"
+#include "rl/q_learning.hpp"
+#include "rl/rng.hpp"
+#include "rl/td_value_iteration.hpp"
+
+namespace {
+
+using sslrl::rl::Mlp;
+using sslrl::rl::MlpShape;
+using sslrl::rl::RowMatrix;
+
+RowMatrix random_rows(int rows, int cols, std::uint64_t seed) {
+  sslrl::rl::Rng r(seed);
+  RowMatrix x(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) x(i, j) = r.uniform(-1.0, 1.0);
+  }
+  return x;
+}
+
+// range(0) = number of hidden layers of 20 neurons.
+MlpShape shape_8_20(int hidden_layers) {
+  return {.inputs = 8,
+          .hidden = std::vector<int>(static_cast<std::size_t>(hidden_layers), 20),
+          .outputs = 1};
+}
+
+void BM_MlpForwardBatch100(benchmark::State& state) {
+  const Mlp m(shape_8_20(static_cast<int>(state.range(0))), 1);
+  const RowMatrix x = random_rows(100, 8, 2);
+  sslrl::rl::MlpWorkspace ws;
+  for (auto _ : state) benchmark::DoNotOptimize(m.forward(x, ws).data());
+  state.SetItemsProcessed(state.iterations() * 100);  // rows
+}
+BENCHMARK(BM_MlpForwardBatch100)->Arg(1)->Arg(2);
+
+void BM_MlpForwardSingle(benchmark::State& state) {
+  const Mlp m(shape_8_20(static_cast<int>(state.range(0))), 1);
+  const RowMatrix x = random_rows(1, 8, 2);
+  sslrl::rl::MlpWorkspace ws;
+  const std::span<const double> row(x.data(), 8);
+  for (auto _ : state) benchmark::DoNotOptimize(m.value(row, ws));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MlpForwardSingle)->Arg(1)->Arg(2);
+
+// One full-batch update (thesis Algorithm 7) over 1000 samples: forward, backward, update.
+void BM_MlpBackpropBatchEpoch1000(benchmark::State& state) {
+  const MlpShape shape = shape_8_20(static_cast<int>(state.range(0)));
+  Mlp m(shape, 1);
+  const RowMatrix x = random_rows(1000, 8, 3), t = random_rows(1000, 1, 4);
+  sslrl::rl::Backprop bp(shape);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(bp.batch_update(m, x, t, sslrl::rl::no_mask(), 1e-3));
+  }
+  state.SetItemsProcessed(state.iterations() * 1000);  // samples
+}
+BENCHMARK(BM_MlpBackpropBatchEpoch1000)->Arg(1)->Arg(2);
+
+// One sequential epoch (thesis Algorithm 6) over the same 1000 samples: 1000 updates.
+void BM_MlpBackpropSequentialEpoch1000(benchmark::State& state) {
+  const MlpShape shape = shape_8_20(static_cast<int>(state.range(0)));
+  Mlp m(shape, 1);
+  const RowMatrix x = random_rows(1000, 8, 3), t = random_rows(1000, 1, 4);
+  sslrl::rl::Backprop bp(shape);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(bp.sequential_epoch(m, x, t, sslrl::rl::no_mask(), 1e-3));
+  }
+  state.SetItemsProcessed(state.iterations() * 1000);
+}
+BENCHMARK(BM_MlpBackpropSequentialEpoch1000)->Arg(1);
+
+// TD value iteration's decide() with 100 actions: 100 clones and steps of the toy chain and
+// one 100-row forward pass of an 8-20-1 network.
+void BM_MlpTdDecideChain100Actions(benchmark::State& state) {
+  const sslrl::rl::ChainEnv env(8, 100);
+  const Mlp m(shape_8_20(1), 1);
+  sslrl::rl::Lookahead<sslrl::rl::ChainEnv> look(env);
+  sslrl::rl::Rng rng(1);
+  int cell = 0;
+  for (auto _ : state) {
+    const auto d = look.decide(env, m, sslrl::rl::ChainEnv::State{cell, 0}, 0.9, 0.1, rng);
+    benchmark::DoNotOptimize(d.target);
+    cell = cell == 6 ? 0 : cell + 1;
+  }
+  state.SetItemsProcessed(state.iterations());  // control steps
+}
+BENCHMARK(BM_MlpTdDecideChain100Actions);
+
+// A Q-learning control step with 100 actions: one environment step, one forward pass of an
+// 8-20-100 network, the sample written. The per-step side of the thesis' V-versus-Q claim.
+void BM_MlpQStepChain100Actions(benchmark::State& state) {
+  const sslrl::rl::ChainEnv env(8, 100);
+  const Mlp m({.inputs = 8, .hidden = {20}, .outputs = 100}, 1);
+  const sslrl::rl::QLearningAlgorithm<sslrl::rl::ChainEnv> algo;
+  auto worker = algo.make_worker(env);
+  sslrl::rl::SampleSink sink;
+  sslrl::rl::Rng rng(1);
+  const sslrl::rl::StepContext ctx{0.9, 0.1, &rng};
+  sslrl::rl::ChainEnv::State s{3, 0};
+  algo.begin_episode(worker);
+  sink.reset(8, 100, true);
+  for (auto _ : state) {
+    const auto t = algo.step(env, m, worker, s, ctx, sink);
+    if (t.terminal || sink.size() >= 4096) {
+      s = sslrl::rl::ChainEnv::State{3, 0};
+      algo.begin_episode(worker);
+      sink.reset(8, 100, true);
+    }
+    benchmark::DoNotOptimize(t.reward);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_MlpQStepChain100Actions);
+
+}  // namespace

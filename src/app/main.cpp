@@ -1,0 +1,78 @@
+// sslrl: the command-line front door. Each subcommand lives in its own app/*_command.cpp;
+// this file wires them into one CLI11 app and turns outcomes into exit codes:
+//   0 success (also --help, --version), 1 runtime failure, 2 bad input (one line on stderr).
+
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "app/bench_command.hpp"
+#include "app/scene.hpp"
+#include "app/sim_command.hpp"
+#include "app/version.hpp"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitBadInput = 2;
+
+// The deepest subcommand the user named, for "see 'sslrl sim --help'".
+std::string command_path(const CLI::App& app) {
+  std::string path = app.get_name();
+  const CLI::App* current = &app;
+  while (true) {
+    const auto selected = current->get_subcommands();
+    if (selected.empty()) break;
+    current = selected.front();
+    path += " " + current->get_name();
+  }
+  return path;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace sslrl::app;
+
+  CLI::App app(
+      "sslrl: a RoboCup Small Size League simulator and reinforcement-learning toolkit. "
+      "Exit codes: 0 success, 1 runtime failure, 2 bad input.",
+      "sslrl");
+  app.set_version_flag("--version", fmt::format("sslrl {} ({} build)", version(), build_type()),
+                       "Print the version and exit");
+  app.require_subcommand(1);
+  app.footer("Run 'sslrl <command> --help' for a command's options; docs/cli.md has the details.");
+
+  SimOptions sim_options;
+  BenchOptions bench_options;
+  CLI::App* sim = add_sim_command(app, sim_options);
+  CLI::App* bench = add_bench_command(app, bench_options);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line, always exit code 2: CLI11's own codes vary by error kind.
+    fmt::print(stderr, "sslrl: error: {} (see '{} --help')\n", e.what(), command_path(app));
+    return kExitBadInput;
+  }
+
+  try {
+    if (sim->parsed()) return run_sim(sim_options, std::cout);
+    if (bench->parsed()) return run_bench(bench_options, std::cout);
+  } catch (const InputError& e) {
+    fmt::print(stderr, "sslrl: error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sslrl: error: {}\n", e.what());
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

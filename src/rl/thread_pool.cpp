@@ -1,0 +1,93 @@
+#include "rl/thread_pool.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+
+namespace sslrl::rl {
+
+ThreadPool::ThreadPool(int threads) {
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // Eigen's note on multi-threaded use: initialise its static state before threads start.
+  Eigen::initParallel();
+  threads_.reserve(static_cast<std::size_t>(threads - 1));
+  for (int w = 1; w < threads; ++w) threads_.emplace_back([this, w] { loop(w); });
+}
+
+ThreadPool::~ThreadPool() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  start_cv_.notify_all();
+  for (auto& t : threads_) t.join();
+}
+
+void ThreadPool::run(int n, void* ctx, Call call) {
+  if (n <= 0) return;
+  {
+    std::lock_guard lock(mutex_);
+    n_ = n;
+    ctx_ = ctx;
+    call_ = call;
+    next_ = 0;
+    failed_task_ = -1;
+    error_ = nullptr;
+    busy_ = static_cast<int>(threads_.size());
+    ++generation_;
+  }
+  start_cv_.notify_all();
+  work(0);
+  std::exception_ptr error;
+  {
+    std::unique_lock lock(mutex_);
+    done_cv_.wait(lock, [this] { return busy_ == 0; });
+    error = error_;
+    error_ = nullptr;
+    ctx_ = nullptr;
+    call_ = nullptr;
+  }
+  if (error) std::rethrow_exception(error);
+}
+
+void ThreadPool::work(int worker) {
+  for (;;) {
+    int task;
+    {
+      // Tasks are coarse (whole episodes), so a mutex per hand-out costs nothing measurable.
+      std::lock_guard lock(mutex_);
+      // After a failure only lower-numbered tasks still matter: they could fail too, and the
+      // lowest failure is the one reported.
+      if (next_ >= n_ || (failed_task_ >= 0 && next_ > failed_task_)) return;
+      task = next_++;
+    }
+    try {
+      call_(ctx_, task, worker);
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      if (failed_task_ < 0 || task < failed_task_) {
+        failed_task_ = task;
+        error_ = std::current_exception();
+      }
+    }
+  }
+}
+
+void ThreadPool::loop(int worker) {
+  std::uint64_t seen = 0;
+  for (;;) {
+    {
+      std::unique_lock lock(mutex_);
+      start_cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
+      if (stop_) return;
+      seen = generation_;
+    }
+    work(worker);
+    {
+      std::lock_guard lock(mutex_);
+      --busy_;
+    }
+    done_cv_.notify_one();
+  }
+}
+
+}  // namespace sslrl::rl

@@ -1,0 +1,264 @@
+#include "tasks/shoot_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "sim/observe.hpp"
+#include "sim/step.hpp"
+
+namespace sslrl::tasks {
+
+using sim::Vec2;
+
+namespace {
+constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+}
+
+std::string_view outcome_name(int outcome) {
+  switch (outcome) {
+    case kNone: return "none";
+    case kGoal: return "goal";
+    case kMissed: return "missed";
+    case kBallLost: return "ball_lost";
+    case kPushed: return "pushed";
+    case kTimeout: return "timeout";
+    case rl::kOutcomeTruncated: return "truncated";
+    default: return "unknown";
+  }
+}
+
+std::string ShootTaskConfig::validate() const {
+  auto bad = [](std::string_view key, double v, std::string_view range) {
+    return fmt::format("{} = {} is out of range {}", key, v, range);
+  };
+  if (decision_steps < 1 || decision_steps > 600) return bad("decision_steps", decision_steps, "[1, 600]");
+  if (max_decisions < 1 || max_decisions > 100000) return bad("max_decisions", max_decisions, "[1, 100000]");
+  if (!(d_max > 0.0 && d_max <= 20.0)) return bad("d_max", d_max, "(0, 20] m");
+  if (!(shot_timeout > 0.0 && shot_timeout <= 60.0)) return bad("shot_timeout", shot_timeout, "(0, 60] s");
+  if (!(kick_speed > 0.0 && kick_speed <= 6.5)) return bad("kick_speed", kick_speed, "(0, 6.5] m/s");
+  if (directions_deg.empty() || speeds.empty() || omegas.empty()) {
+    return "directions_deg, speeds and omegas must each list at least one value";
+  }
+  for (double v : speeds) {
+    if (!(v >= 0.0 && v <= model.robot.max_speed)) return bad("speeds[]", v, fmt::format("[0, {}] m/s (robot.max_speed)", model.robot.max_speed));
+  }
+  for (double w : omegas) {
+    if (!(std::abs(w) <= model.robot.max_angular_speed)) return bad("omegas[]", w, fmt::format("[-{0}, {0}] rad/s", model.robot.max_angular_speed));
+  }
+  for (double d : directions_deg) {
+    if (!(d >= -360.0 && d <= 360.0)) return bad("directions_deg[]", d, "[-360, 360] deg");
+  }
+  const double half_l = 0.5 * model.field.length;
+  const double half_w = 0.5 * model.field.width;
+  auto check_range = [&](std::string_view key, Range r, double lo, double hi) -> std::string {
+    if (!(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi && r.lo >= lo && r.hi <= hi)) {
+      return fmt::format("{} = [{}, {}] must be an interval inside [{}, {}]", key, r.lo, r.hi, lo, hi);
+    }
+    return {};
+  };
+  for (const std::string& e :
+       {check_range("ball_x", ball_x, -half_l, half_l), check_range("ball_y", ball_y, -half_w, half_w),
+        check_range("agent_distance", agent_distance, model.robot.radius + model.ball.radius + 0.01, d_max),
+        check_range("agent_bearing_deg", agent_bearing_deg, -180, 180),
+        check_range("agent_heading_deg", agent_heading_deg, -180, 180)}) {
+    if (!e.empty()) return e;
+  }
+  if (!(std::abs(target_y) <= 0.5 * model.field.goal_width)) {
+    return bad("target_y", target_y, fmt::format("[-{0}, {0}] m (inside the goal)", 0.5 * model.field.goal_width));
+  }
+  return sim::validate(model);
+}
+
+ShootTask::ShootTask(ShootTaskConfig config) : config_(std::move(config)) {
+  if (const std::string e = config_.validate(); !e.empty()) throw std::invalid_argument(e);
+  model_ = sim::make_model(config_.model);
+  for (double d : config_.directions_deg) {
+    for (double v : config_.speeds) {
+      for (double w : config_.omegas) actions_.push_back({d * kDegToRad, v, w});
+    }
+  }
+  if (config_.include_turn_in_place) {
+    for (double w : config_.omegas) actions_.push_back({0.0, 0.0, w});
+  }
+}
+
+std::vector<std::string> ShootTask::feature_names() {
+  return {"D/D_max", "cos_alpha", "sin_alpha", "cos_beta", "sin_beta",
+          "v_along/v_max", "v_across/v_max", "omega/omega_max", "x_line/D_max", "y_line/D_max",
+          "ball_forward/D_max", "ball_left/D_max"};
+}
+
+ShootState ShootTask::reset(std::uint64_t seed) const {
+  ShootState s;
+  s.world = sim::make_state(seed);
+  sim::Rng& rng = s.world.rng;
+  const ShootTaskConfig& c = config_;
+  const Vec2 ball{rng.uniform(c.ball_x.lo, c.ball_x.hi), rng.uniform(c.ball_y.lo, c.ball_y.hi)};
+  s.target = {0.5 * model_.field.length, c.target_y};
+  const Vec2 u = (s.target - ball) / sim::norm(s.target - ball);
+  const double margin = model_.robot.radius + 0.02;
+  const Vec2 lo = model_.wall_min + Vec2{margin, margin};
+  const Vec2 hi = model_.wall_max - Vec2{margin, margin};
+  Vec2 agent;
+  // Draw until the agent stands inside the walls, clear of the goal; bearing 0 is straight
+  // behind the ball on the ball-target line.
+  for (int attempt = 0;; ++attempt) {
+    const double dist = rng.uniform(c.agent_distance.lo, c.agent_distance.hi);
+    const double bearing = rng.uniform(c.agent_bearing_deg.lo, c.agent_bearing_deg.hi) * kDegToRad;
+    agent = ball - sim::rotate(u, bearing) * dist;
+    const bool inside = agent.x > lo.x && agent.x < hi.x && agent.y > lo.y && agent.y < hi.y &&
+                        agent.x < 0.5 * model_.field.length - margin;
+    if (inside || attempt > 1000) break;
+  }
+  const double heading = rng.uniform(c.agent_heading_deg.lo, c.agent_heading_deg.hi) * kDegToRad;
+  sim::add_robot(s.world, sim::Team::blue, 0, agent, heading);
+  sim::place_ball(model_, s.world, ball);
+  return s;
+}
+
+sim::RobotCommand ShootTask::command(int action) const {
+  const Action& a = actions_[static_cast<std::size_t>(action)];
+  sim::RobotCommand cmd;
+  cmd.frame = sim::VelocityFrame::robot;
+  cmd.velocity = sim::unit_from_angle(a.direction) * a.speed;
+  cmd.omega = a.omega;
+  cmd.kick = sim::KickMode::auto_kick;
+  cmd.kick_speed = config_.kick_speed;
+  return cmd;
+}
+
+int ShootTask::play_out_shot(State& s) const {
+  sim::Commands stop;  // the agent stands still, kicker off
+  const int max_steps = static_cast<int>(config_.shot_timeout / model_.timing.dt);
+  for (int i = 0; i < max_steps; ++i) {
+    const sim::StepEvents ev = sim::step(model_, s.world, stop);
+    if (const sim::Event* g = ev.find(sim::EventType::goal)) {
+      if (g->side > 0) {
+        s.goal_step = static_cast<std::int32_t>(s.world.step);
+        return kGoal;
+      }
+      return kMissed;  // own goal
+    }
+    if (ev.has(sim::EventType::ball_out)) return kMissed;
+    if (sim::norm(s.world.ball.vel) < config_.stopped_speed) return kMissed;
+  }
+  return kMissed;
+}
+
+template <class CommandFn>
+rl::Transition ShootTask::advance(State& s, CommandFn&& command_at) const {
+  rl::Transition t;
+  if (s.outcome != kNone) {  // stepping a finished episode changes nothing
+    t.terminal = true;
+    t.outcome = s.outcome;
+    return t;
+  }
+  const double phi_before = potential(s);
+  sim::Commands commands;
+  int outcome = kNone;
+  for (int k = 0; k < config_.decision_steps && outcome == kNone; ++k) {
+    commands.robot[kAgent] = command_at(s);
+    const sim::StepEvents ev = sim::step(model_, s.world, commands);
+    bool kicked = false;
+    bool pushed = false;
+    for (const sim::Event& e : ev) {
+      if (e.type == sim::EventType::kick && e.robot == kAgent) kicked = true;
+      // A touch with the body pushes the ball; the kicker plate meeting the ball outside the
+      // kickable box is a touch an SSL robot makes all the time (with its dribbler), so it only
+      // fails the episode when config says so.
+      if (e.type == sim::EventType::collision && e.collision == sim::CollisionKind::ball_robot &&
+          e.robot == kAgent && (e.front == 0 || config_.plate_touch_fails)) {
+        pushed = true;
+      }
+    }
+    if (kicked) {
+      outcome = play_out_shot(s);
+    } else if (pushed) {
+      outcome = kPushed;
+    }
+  }
+  ++s.decisions;
+  if (outcome == kNone) {
+    if (sim::norm(s.world.ball.pos - s.world.robots[kAgent].pos) > config_.d_max) {
+      outcome = kBallLost;
+    } else if (s.decisions >= config_.max_decisions) {
+      outcome = kTimeout;
+    }
+  }
+  s.outcome = outcome;
+  t.outcome = outcome;
+  t.terminal = outcome != kNone;
+  t.reward = outcome == kNone ? config_.reward_step
+             : outcome == kGoal ? config_.reward_goal
+                                : config_.reward_failure;
+  if (config_.shaping_weight != 0.0) {
+    const double phi_after = t.terminal ? 0.0 : potential(s);
+    t.reward += config_.shaping_gamma * phi_after - phi_before;
+  }
+  return t;
+}
+
+rl::Transition ShootTask::step(State& s, int action) const {
+  const sim::RobotCommand cmd = command(action);
+  return advance(s, [&](const State&) { return cmd; });
+}
+
+rl::Transition ShootTask::step_handcoded(State& s, const skills::ShootParams& params) const {
+  return advance(s, [&](State& st) {
+    const sim::Observation obs = sim::observe(model_, st.world, kAgent);
+    return skills::shoot(model_, obs, kAgent, st.target, params);
+  });
+}
+
+double ShootTask::potential(const State& s) const {
+  if (config_.shaping_weight == 0.0) return 0.0;
+  const sim::RobotState& agent = s.world.robots[kAgent];
+  const Vec2 ball = s.world.ball.pos;
+  const Vec2 line = s.target - ball;
+  const Vec2 u = line / sim::norm(line);
+  const double contact = model_.robot.front_distance + model_.ball.radius;
+  const Vec2 staging = ball - u * (contact + config_.staging_distance);
+  const double closeness = std::max(0.0, 1.0 - sim::norm(agent.pos - staging) / config_.d_max);
+  const double facing = 0.5 * (1.0 + std::cos(agent.heading - std::atan2(u.y, u.x)));
+  return config_.shaping_weight * closeness * facing;
+}
+
+void ShootTask::features(const State& s, std::span<double> out) const {
+  const sim::RobotState& agent = s.world.robots[kAgent];
+  const Vec2 ball = s.world.ball.pos;
+  const Vec2 line = s.target - ball;
+  const double psi = std::atan2(line.y, line.x);  // direction of the ball-target line
+  const Vec2 to_ball = ball - agent.pos;
+  const double d = sim::norm(to_ball);
+  // alpha: agent heading vs the ball-target line; beta: agent-ball line vs ball-target line.
+  const double alpha = sim::wrap_angle(agent.heading - psi);
+  const double beta = d > 1e-9 ? sim::wrap_angle(std::atan2(to_ball.y, to_ball.x) - psi) : 0.0;
+  const Vec2 u = sim::unit_from_angle(psi);
+  const Vec2 n = sim::perp(u);
+  const double v_max = model_.robot.max_speed;
+  out[0] = d / config_.d_max;
+  out[1] = std::cos(alpha);
+  out[2] = std::sin(alpha);
+  out[3] = std::cos(beta);
+  out[4] = std::sin(beta);
+  out[5] = sim::dot(agent.vel, u) / v_max;
+  out[6] = sim::dot(agent.vel, n) / v_max;
+  out[7] = agent.omega / model_.robot.max_angular_speed;
+  // The agent's position in the ball-target frame (ball at the origin, +x toward the
+  // target): the same information as D and beta, in the coordinates in which the strike
+  // channel behind the ball is a straight band, which a small MLP fits more easily.
+  const Vec2 rel = agent.pos - ball;
+  out[8] = sim::dot(rel, u) / config_.d_max;
+  out[9] = sim::dot(rel, n) / config_.d_max;
+  // The ball in the agent's frame (forward, left): where the ball is relative to the
+  // kicker, which decides between a kick and a push.
+  const Vec2 head = sim::unit_from_angle(agent.heading);
+  out[10] = sim::dot(to_ball, head) / config_.d_max;
+  out[11] = sim::dot(to_ball, sim::perp(head)) / config_.d_max;
+}
+
+}  // namespace sslrl::tasks

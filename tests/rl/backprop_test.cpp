@@ -1,0 +1,296 @@
+#include "rl/backprop.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "rl/rng.hpp"
+
+namespace sslrl::rl {
+namespace {
+
+RowMatrix random_matrix(int rows, int cols, double lo, double hi, Rng& r) {
+  RowMatrix m(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) m(i, j) = r.uniform(lo, hi);
+  }
+  return m;
+}
+
+RowMatrix random_mask(int rows, int cols, Rng& r) {
+  RowMatrix m(rows, cols);
+  for (int i = 0; i < rows; ++i) {
+    for (int j = 0; j < cols; ++j) m(i, j) = r.uniform() < 0.5 ? 0.0 : 1.0;
+  }
+  return m;
+}
+
+double loss_of(Backprop& bp, const Mlp& m, const RowMatrix& x, const RowMatrix& t,
+               const RowMatrix& mask) {
+  return bp.compute_gradients(m, x, t, mask);
+}
+
+struct FdCase {
+  std::vector<int> hidden;
+  OutputActivation output;
+  bool masked;
+};
+
+class BackpropFd : public ::testing::TestWithParam<FdCase> {};
+
+TEST_P(BackpropFd, BackpropMatchesFiniteDifferences) {
+  const FdCase& fc = GetParam();
+  Rng r(static_cast<std::uint64_t>(fc.hidden.size() * 10 + (fc.masked ? 1 : 0)) +
+        (fc.output == OutputActivation::kLinear ? 100u : 0u));
+  const MlpShape shape{.inputs = 4,
+                       .hidden = fc.hidden,
+                       .outputs = 3,
+                       .c = r.uniform(0.5, 2.0),
+                       .output = fc.output};
+  Mlp m(shape, r.next());
+  // Scale up the weights so the sigmoids are not all near-linear around 0.
+  for (int l = 0; l < m.num_layers(); ++l) m.weights(l) *= 2.0;
+  m.set_scaling(FeatureScaling::from_ranges(std::vector<double>{-1, 0, -3, 2},
+                                            std::vector<double>{1, 5, 3, 2.5}));
+  const RowMatrix x = random_matrix(7, 4, -2.0, 4.0, r);
+  const RowMatrix t = random_matrix(7, 3, 0.0, 1.0, r);
+  const RowMatrix mask = fc.masked ? random_mask(7, 3, r) : RowMatrix();
+
+  Backprop bp(shape);
+  loss_of(bp, m, x, t, mask);
+  const std::vector<double> analytic = bp.gradients().flat();
+  std::vector<double> p = m.parameters();
+  ASSERT_EQ(analytic.size(), p.size());
+  std::vector<double> numeric(p.size());
+  const double h = 1e-5;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double keep = p[k];
+    p[k] = keep + h;
+    m.set_parameters(p);
+    const double up = loss_of(bp, m, x, t, mask);
+    p[k] = keep - h;
+    m.set_parameters(p);
+    const double down = loss_of(bp, m, x, t, mask);
+    p[k] = keep;
+    numeric[k] = (up - down) / (2.0 * h);
+  }
+  double diff = 0.0, norm_a = 0.0, norm_n = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    diff += (analytic[k] - numeric[k]) * (analytic[k] - numeric[k]);
+    norm_a += analytic[k] * analytic[k];
+    norm_n += numeric[k] * numeric[k];
+  }
+  ASSERT_GT(norm_a, 1e-6) << "degenerate case: no gradient to compare";
+  EXPECT_LT(std::sqrt(diff) / std::max(std::sqrt(norm_a), std::sqrt(norm_n)), 1e-6);
+  for (std::size_t k = 0; k < p.size(); ++k) EXPECT_NEAR(analytic[k], numeric[k], 1e-8) << k;
+}
+
+INSTANTIATE_TEST_SUITE_P(Networks, BackpropFd,
+                         ::testing::Values(FdCase{{5}, OutputActivation::kLinear, false},
+                                           FdCase{{5}, OutputActivation::kSigmoid, false},
+                                           FdCase{{6, 4}, OutputActivation::kLinear, true},
+                                           FdCase{{6, 4}, OutputActivation::kSigmoid, false},
+                                           FdCase{{5, 4, 3}, OutputActivation::kLinear, false},
+                                           FdCase{{5, 4, 3}, OutputActivation::kSigmoid, true}),
+                         [](const ::testing::TestParamInfo<FdCase>& p) {
+                           return fmt::format("hidden_{}_{}{}", fmt::join(p.param.hidden, "_"),
+                                              to_string(p.param.output),
+                                              p.param.masked ? "_masked" : "");
+                         });
+
+TEST(Backprop, LossIsHalfMeanSquaredErrorOverMaskedOutputs) {
+  const MlpShape shape{.inputs = 2, .hidden = {3}, .outputs = 2};
+  const Mlp m(shape, 5);
+  RowMatrix x(3, 2), t(3, 2), mask(3, 2);
+  x << 0.1, 0.2, -0.5, 1.0, 2.0, -1.0;
+  t << 1.0, 0.0, 0.5, 0.5, -1.0, 2.0;
+  mask << 1, 0, 0, 1, 1, 1;
+  const Eigen::MatrixXd y = m.forward(x);
+  double expected = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 2; ++k) expected += mask(i, k) * std::pow(t(i, k) - y(i, k), 2);
+  }
+  expected /= 2.0 * 3.0;
+  Backprop bp(shape);
+  EXPECT_NEAR(bp.compute_gradients(m, x, t, mask), expected, 1e-15);
+  EXPECT_NEAR(bp.compute_gradients(m, x, t, no_mask()),
+              0.5 * (t - RowMatrix(y)).squaredNorm() / 3.0, 1e-15);
+}
+
+TEST(Backprop, SequentialAndBatchGiveSameUpdateOnOneSample) {
+  const MlpShape shape{
+      .inputs = 3, .hidden = {4, 4}, .outputs = 1, .output = OutputActivation::kSigmoid};
+  const Mlp start(shape, 8);
+  RowMatrix x(1, 3), t(1, 1);
+  x << 0.3, -0.7, 1.1;
+  t << 0.9;
+  Mlp seq = start, batch = start;
+  Backprop bp_seq(shape), bp_batch(shape);
+  const double l1 = bp_seq.sequential_epoch(seq, x, t, no_mask(), 0.3);
+  const double l2 = bp_batch.batch_update(batch, x, t, no_mask(), 0.3);
+  EXPECT_EQ(l1, l2);
+  EXPECT_TRUE(seq == batch);
+  EXPECT_FALSE(seq == start);
+  // The thesis' rule (eq. 2.35): z <- z + eta (t - y) dy/dz. Check it on the output bias,
+  // for which dy/db = c y (1 - y).
+  const double y = start.forward(x)(0, 0);
+  EXPECT_NEAR(seq.biases(2)[0] - start.biases(2)[0], 0.3 * (0.9 - y) * y * (1 - y), 1e-15);
+}
+
+TEST(Backprop, BatchUpdateUsesTheMeanOfPerSampleGradients) {
+  const MlpShape shape{.inputs = 2, .hidden = {3}, .outputs = 1};
+  const Mlp start(shape, 2);
+  RowMatrix x(2, 2), t(2, 1);
+  x << 0.5, -0.5, -1.0, 2.0;
+  t << 1.0, -1.0;
+  Backprop bp(shape);
+  bp.compute_gradients(start, x.topRows(1), t.topRows(1), no_mask());
+  const std::vector<double> g0 = bp.gradients().flat();
+  bp.compute_gradients(start, x.bottomRows(1), t.bottomRows(1), no_mask());
+  const std::vector<double> g1 = bp.gradients().flat();
+  Mlp batch = start;
+  bp.batch_update(batch, x, t, no_mask(), 0.2);
+  const std::vector<double> p0 = start.parameters(), p1 = batch.parameters();
+  for (std::size_t k = 0; k < p0.size(); ++k) {
+    EXPECT_NEAR(p1[k], p0[k] - 0.2 * 0.5 * (g0[k] + g1[k]), 1e-15);
+  }
+}
+
+TEST(Backprop, SequentialEpochUpdatesAfterEverySampleInTheGivenOrder) {
+  const MlpShape shape{.inputs = 2, .hidden = {3}, .outputs = 1};
+  const Mlp start(shape, 4);
+  RowMatrix x(3, 2), t(3, 1);
+  x << 0.5, -0.5, -1.0, 2.0, 0.0, 1.0;
+  t << 1.0, -1.0, 0.3;
+  Mlp seq = start, manual = start;
+  Backprop bp(shape), bp2(shape);
+  const std::vector<int> order = {2, 0, 1};
+  bp.sequential_epoch(seq, x, t, no_mask(), 0.1, order);
+  for (const int i : order)
+    bp2.batch_update(manual, x.middleRows(i, 1), t.middleRows(i, 1), no_mask(), 0.1);
+  EXPECT_TRUE(seq == manual);
+  // Another order gives another network: the updates do not commute.
+  Mlp other = start;
+  bp.sequential_epoch(other, x, t, no_mask(), 0.1);
+  EXPECT_FALSE(other == seq);
+}
+
+TEST(Backprop, MaskedOutputsReceiveNoGradient) {
+  const MlpShape shape{.inputs = 2, .hidden = {4}, .outputs = 3};
+  Mlp m(shape, 6);
+  const Mlp start = m;
+  RowMatrix x(2, 2), t(2, 3), mask(2, 3);
+  x << 0.5, -0.5, -1.0, 2.0;
+  t << 5.0, 5.0, 5.0, 5.0, 5.0, 5.0;
+  mask << 0, 1, 0, 0, 1, 0;  // only output 2 (index 1) is trained
+  Backprop bp(shape);
+  bp.batch_update(m, x, t, mask, 0.5);
+  const Eigen::MatrixXd dw = m.weights(1) - start.weights(1);
+  EXPECT_EQ(dw.row(0).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(dw.row(2).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_GT(dw.row(1).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(m.biases(1)[0], start.biases(1)[0]);
+  EXPECT_NE(m.biases(1)[1], start.biases(1)[1]);
+}
+
+TEST(Backprop, LearningRateScheduleIsEta0OverOnePlusEpisodesOverTau) {
+  const LearningRateSchedule constant{.eta0 = 0.2, .tau = 0.0};
+  EXPECT_EQ(constant.at(0), 0.2);
+  EXPECT_EQ(constant.at(100000), 0.2);
+  const LearningRateSchedule decaying{.eta0 = 0.2, .tau = 500.0};
+  EXPECT_DOUBLE_EQ(decaying.at(0), 0.2);
+  EXPECT_DOUBLE_EQ(decaying.at(500), 0.1);
+  EXPECT_DOUBLE_EQ(decaying.at(1500), 0.05);
+}
+
+TEST(Backprop, MomentumAddsTheDecayedPreviousStep) {
+  // With a linear network and a fixed sample the gradient changes after an update, so use
+  // zero eta on the second step: the whole second change is the momentum term mu * v.
+  const MlpShape shape{.inputs = 1, .hidden = {2}, .outputs = 1};
+  Mlp m(shape, 9);
+  RowMatrix x(1, 1), t(1, 1);
+  x << 0.4;
+  t << 2.0;
+  Backprop bp(shape);
+  bp.set_momentum(0.9);
+  const std::vector<double> p0 = m.parameters();
+  bp.batch_update(m, x, t, no_mask(), 0.1);
+  const std::vector<double> p1 = m.parameters();
+  bp.batch_update(m, x, t, no_mask(), 0.0);
+  const std::vector<double> p2 = m.parameters();
+  for (std::size_t k = 0; k < p0.size(); ++k) {
+    EXPECT_NEAR(p2[k] - p1[k], 0.9 * (p1[k] - p0[k]), 1e-15);
+  }
+  bp.reset_momentum();
+  bp.batch_update(m, x, t, no_mask(), 0.0);
+  EXPECT_EQ(m.parameters(), p2);
+}
+
+TEST(Backprop, BatchTrainingFitsXor) {
+  const MlpShape shape{
+      .inputs = 2, .hidden = {4}, .outputs = 1, .c = 1.0, .output = OutputActivation::kSigmoid};
+  Mlp m(shape, 17);
+  RowMatrix x(4, 2), t(4, 1);
+  x << 0, 0, 0, 1, 1, 0, 1, 1;
+  t << 0, 1, 1, 0;
+  Backprop bp(shape);
+  Rng rng(1);
+  const BackpropConfig cfg{.mode = BackpropMode::kBatch, .epochs = 20000, .momentum = 0.9};
+  const double loss = bp.train(m, x, t, no_mask(), cfg, 0.5, rng);
+  EXPECT_LT(loss, 1e-3);
+  const Eigen::MatrixXd y = m.forward(x);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(y(i, 0), t(i, 0), 0.1) << i;
+}
+
+TEST(Backprop, SequentialTrainingIsReproducibleFromTheShuffleSeed) {
+  const MlpShape shape{.inputs = 2, .hidden = {4}, .outputs = 1};
+  RowMatrix x(4, 2), t(4, 1);
+  x << 0, 0, 0, 1, 1, 0, 1, 1;
+  t << 0, 1, 1, 0;
+  const BackpropConfig cfg{.mode = BackpropMode::kSequential, .epochs = 5};
+  Mlp a(shape, 1), b(shape, 1), c(shape, 1);
+  Backprop bp(shape);
+  Rng ra(3), rb(3), rc(4);
+  bp.train(a, x, t, no_mask(), cfg, 0.1, ra);
+  bp.train(b, x, t, no_mask(), cfg, 0.1, rb);
+  bp.train(c, x, t, no_mask(), cfg, 0.1, rc);
+  EXPECT_TRUE(a == b);
+  EXPECT_FALSE(a == c);
+}
+
+TEST(Backprop, MinibatchesCoverEverySampleOncePerEpoch) {
+  // With eta 0 nothing changes, so the reported loss is the exact mean over all samples
+  // whatever the batching: a sample visited twice or skipped would shift it.
+  const MlpShape shape{.inputs = 2, .hidden = {3}, .outputs = 1};
+  Mlp m(shape, 2);
+  Rng r(5);
+  const RowMatrix x = random_matrix(10, 2, -1, 1, r), t = random_matrix(10, 1, -1, 1, r);
+  Backprop bp(shape);
+  const double full = bp.compute_gradients(m, x, t, no_mask());
+  Rng shuffle(1);
+  const BackpropConfig cfg{.mode = BackpropMode::kBatch, .minibatch = 3, .epochs = 1};
+  EXPECT_NEAR(bp.train(m, x, t, no_mask(), cfg, 0.0, shuffle), full, 1e-15);
+}
+
+TEST(Backprop, RejectsMismatchedShapes) {
+  const MlpShape shape{.inputs = 2, .hidden = {3}, .outputs = 2};
+  const Mlp m(shape, 1);
+  Backprop bp(shape);
+  EXPECT_THROW(bp.compute_gradients(m, RowMatrix::Zero(2, 3), RowMatrix::Zero(2, 2), no_mask()),
+               std::invalid_argument);
+  EXPECT_THROW(bp.compute_gradients(m, RowMatrix::Zero(2, 2), RowMatrix::Zero(2, 1), no_mask()),
+               std::invalid_argument);
+  EXPECT_THROW(
+      bp.compute_gradients(m, RowMatrix::Zero(2, 2), RowMatrix::Zero(2, 2), RowMatrix::Zero(1, 2)),
+      std::invalid_argument);
+  const Mlp other(MlpShape{.inputs = 2, .hidden = {4}, .outputs = 2}, 1);
+  EXPECT_THROW(bp.compute_gradients(other, RowMatrix::Zero(2, 2), RowMatrix::Zero(2, 2), no_mask()),
+               std::invalid_argument);
+  EXPECT_THROW((BackpropConfig{.epochs = 0}.validate()), std::invalid_argument);
+  EXPECT_THROW((BackpropConfig{.momentum = 1.0}.validate()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace sslrl::rl

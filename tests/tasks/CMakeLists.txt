@@ -1,0 +1,4 @@
+sslrl_add_test_suite(tasks_tests
+  SOURCES
+    shoot_task_test.cpp
+  LIBS sslrl::tasks)
