@@ -7,13 +7,23 @@ add_library(sslrl_app_lib STATIC
   option_values.cpp
   run.cpp
   scene.cpp
+  toml_reader.cpp
   sim_command.cpp
   trajectory_json.cpp
+  experiment.cpp
+  train_command.cpp
   version.cpp)
 add_library(sslrl::app ALIAS sslrl_app_lib)
-target_include_directories(sslrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(sslrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The embedded default experiment is the shipped file, as a raw string literal.
+set(SSLRL_DEFAULT_EXPERIMENT ${PROJECT_SOURCE_DIR}/experiments/exp1_stationary_ball.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSLRL_DEFAULT_EXPERIMENT})
+file(READ ${SSLRL_DEFAULT_EXPERIMENT} SSLRL_DEFAULT_EXPERIMENT_TEXT)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_experiment.inc
+  CONTENT "R\"sslrl_toml(@SSLRL_DEFAULT_EXPERIMENT_TEXT@)sslrl_toml\"\n" @ONLY)
 target_link_libraries(sslrl_app_lib
-  PUBLIC sslrl::sim CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC sslrl::sim sslrl::tasks sslrl::rl CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE sslrl::options tomlplusplus::tomlplusplus)
 # Multi-config generators have no CMAKE_BUILD_TYPE; the generator expression covers both.
 target_compile_definitions(sslrl_app_lib PRIVATE

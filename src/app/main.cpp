@@ -11,6 +11,7 @@
 #include "app/bench_command.hpp"
 #include "app/scene.hpp"
 #include "app/sim_command.hpp"
+#include "app/train_command.hpp"
 #include "app/version.hpp"
 
 namespace {
@@ -49,6 +50,10 @@ int main(int argc, char** argv) {
   BenchOptions bench_options;
   CLI::App* sim = add_sim_command(app, sim_options);
   CLI::App* bench = add_bench_command(app, bench_options);
+  TrainOptions train_options;
+  EvalOptions eval_options;
+  CLI::App* train = add_train_command(app, train_options);
+  CLI::App* eval = add_eval_command(app, eval_options);
 
   try {
     app.parse(argc, argv);
@@ -67,6 +72,8 @@ int main(int argc, char** argv) {
   try {
     if (sim->parsed()) return run_sim(sim_options, std::cout);
     if (bench->parsed()) return run_bench(bench_options, std::cout);
+    if (train->parsed()) return run_train(train_options, std::cout);
+    if (eval->parsed()) return run_eval(eval_options, std::cout);
   } catch (const InputError& e) {
     fmt::print(stderr, "sslrl: error: {}\n", e.what());
     return kExitBadInput;

@@ -1,5 +1,7 @@
 #include "app/scene.hpp"
 
+#include "app/toml_reader.hpp"
+
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
@@ -18,171 +20,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kMaxHeading = 2.0 * kPi;  // rad; headings are wrapped when added
 constexpr double kMaxWindowTime = 1e6;     // s; far beyond any run (kMaxSceneSteps)
 
-// Compact numbers for messages: 4.71, not 4.7100000000000004.
-std::string num(double v) {
-  return fmt::format("{:.6g}", v);
-}
-std::string vec(sim::Vec2 v) {
-  return fmt::format("({}, {})", num(v.x), num(v.y));
-}
-
-std::string join(std::span<const std::string_view> names) {
-  std::string out;
-  for (auto n : names) {
-    if (!out.empty()) out += ", ";
-    out += n;
-  }
-  return out;
-}
-
-std::string_view type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::table:
-      return "a table";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a float";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::date:
-      return "a date";
-    case toml::node_type::time:
-      return "a time";
-    case toml::node_type::date_time:
-      return "a date-time";
-    case toml::node_type::none:
-      break;
-  }
-  return "nothing";
-}
-
-// Reads typed values out of a parsed TOML document. Every failure throws InputError naming
-// the file, the line and the key path.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  Origin origin(const toml::node& node, std::string path) const {
-    return Origin{source_, static_cast<int>(node.source().begin.line), std::move(path)};
-  }
-
-  [[noreturn]] void fail(const toml::node& node, const std::string& path,
-                         std::string_view problem) const {
-    throw InputError(fmt::format("{}: {}", origin(node, path).name(), problem));
-  }
-
-  // Refuses every key of `table` not in `allowed`: a misspelt key must never pass silently.
-  void check_keys(const toml::table& table, const std::string& path,
-                  std::span<const std::string_view> allowed) const {
-    for (auto&& [key, node] : table) {
-      if (std::find(allowed.begin(), allowed.end(), key.str()) == allowed.end()) {
-        fail(node, child(path, key.str()),
-             fmt::format("unknown key; allowed keys: {}", join(allowed)));
-      }
-    }
-  }
-
-  static std::string child(const std::string& path, std::string_view key) {
-    return path.empty() ? std::string(key) : fmt::format("{}.{}", path, key);
-  }
-
-  double number(const toml::node& node, const std::string& path, std::string_view unit) const {
-    double v = 0.0;
-    if (auto i = node.as_integer()) {
-      v = static_cast<double>(i->get());
-    } else if (auto f = node.as_floating_point()) {
-      v = f->get();
-    } else {
-      fail(node, path,
-           fmt::format("expected a number{}, got {}", unit_suffix(unit), type_name(node)));
-    }
-    if (!std::isfinite(v)) fail(node, path, fmt::format("must be a finite number, got {}", v));
-    return v;
-  }
-
-  double number_in(const toml::node& node, const std::string& path, double min, double max,
-                   std::string_view unit) const {
-    const double v = number(node, path, unit);
-    if (v < min || v > max) {
-      fail(node, path,
-           fmt::format("{} is out of range; allowed [{}, {}]{}", num(v), num(min), num(max),
-                       unit_suffix(unit)));
-    }
-    return v;
-  }
-
-  std::int64_t integer_in(const toml::node& node, const std::string& path, std::int64_t min,
-                          std::int64_t max, std::string_view unit = {}) const {
-    auto i = node.as_integer();
-    if (!i) fail(node, path, fmt::format("expected an integer, got {}", type_name(node)));
-    const std::int64_t v = i->get();
-    if (v < min || v > max) {
-      fail(node, path,
-           fmt::format("{} is out of range; allowed [{}, {}]{}", v, min, max, unit_suffix(unit)));
-    }
-    return v;
-  }
-
-  // [x, y] of two numbers.
-  sim::Vec2 vec2(const toml::node& node, const std::string& path, std::string_view unit) const {
-    auto a = node.as_array();
-    if (!a || a->size() != 2) {
-      fail(node, path,
-           fmt::format("expected an array of 2 numbers [x, y]{}, got {}", unit_suffix(unit),
-                       a ? fmt::format("{} elements", a->size()) : std::string(type_name(node))));
-    }
-    return {number((*a)[0], path + "[0]", unit), number((*a)[1], path + "[1]", unit)};
-  }
-
-  std::string_view string(const toml::node& node, const std::string& path) const {
-    auto s = node.as_string();
-    if (!s) fail(node, path, fmt::format("expected a string, got {}", type_name(node)));
-    return s->get();
-  }
-
-  bool boolean(const toml::node& node, const std::string& path) const {
-    auto b = node.as_boolean();
-    if (!b) fail(node, path, fmt::format("expected true or false, got {}", type_name(node)));
-    return b->get();
-  }
-
-  const toml::table& table(const toml::node& node, const std::string& path) const {
-    auto t = node.as_table();
-    if (!t) fail(node, path, fmt::format("expected a table, got {}", type_name(node)));
-    return *t;
-  }
-
-  // An array of tables ([[robot]]); a single table ([robot]) is refused with a hint.
-  const toml::array& table_array(const toml::node& node, const std::string& path) const {
-    auto a = node.as_array();
-    if (!a || !a->is_array_of_tables()) {
-      fail(node, path,
-           fmt::format("expected an array of tables ([[{}]] sections), got {}", path,
-                       type_name(node)));
-    }
-    return *a;
-  }
-
-  const toml::node& required(const toml::table& table, const toml::node& where,
-                             const std::string& path, std::string_view key) const {
-    const toml::node* n = table.get(key);
-    if (!n) fail(where, path, fmt::format("missing required key '{}'", key));
-    return *n;
-  }
-
- private:
-  static std::string unit_suffix(std::string_view unit) {
-    return unit.empty() ? std::string() : fmt::format(" {}", unit);
-  }
-
-  std::string source_;
-};
-
 constexpr std::array<std::string_view, 6> kTopKeys = {"field", "steps", "seed",
                                                       "model", "ball",  "robot"};
 constexpr std::array<std::string_view, 3> kBallKeys = {"pos", "vel", "sliding"};
@@ -191,31 +28,11 @@ constexpr std::array<std::string_view, 8> kRobotKeys = {
 constexpr std::array<std::string_view, 7> kCommandKeys = {"from",  "until", "vel",       "omega",
                                                           "frame", "kick",  "kick_speed"};
 
-void read_model(const Reader& r, const toml::table& model, Scene& scene) {
-  const auto sections = model_param_sections();
-  r.check_keys(model, "model", sections);
-  for (auto&& [section_key, section_node] : model) {
-    const std::string section_path = Reader::child("model", section_key.str());
-    const toml::table& section = r.table(section_node, section_path);
-    std::vector<std::string_view> keys;
-    for (const auto& p : model_params()) {
-      if (p.section == section_key.str()) keys.push_back(p.key);
-    }
-    r.check_keys(section, section_path, keys);
-    for (auto&& [key, node] : section) {
-      const ModelParam* p = find_model_param(section_key.str(), key.str());
-      const std::string path = Reader::child(section_path, key.str());
-      const double value =
-          p->is_integer()
-              ? static_cast<double>(r.integer_in(node, path, static_cast<std::int64_t>(p->min),
-                                                 static_cast<std::int64_t>(p->max), p->unit))
-              : r.number_in(node, path, p->min, p->max, p->unit);
-      scene.overrides.push_back({p, value});
-    }
-  }
+void read_model(const TomlReader& r, const toml::table& model, Scene& scene) {
+  for (const ModelOverride& o : read_model_overrides(r, model, "model")) scene.overrides.push_back(o);
 }
 
-ScriptedCommand read_command(const Reader& r, const toml::table& t, const toml::node& node,
+ScriptedCommand read_command(const TomlReader& r, const toml::table& t, const toml::node& node,
                              const std::string& path) {
   r.check_keys(t, path, kCommandKeys);
   ScriptedCommand c;
@@ -248,7 +65,7 @@ ScriptedCommand read_command(const Reader& r, const toml::table& t, const toml::
   return c;
 }
 
-SceneRobot read_robot(const Reader& r, const toml::table& t, const toml::node& node,
+SceneRobot read_robot(const TomlReader& r, const toml::table& t, const toml::node& node,
                       const std::string& path) {
   r.check_keys(t, path, kRobotKeys);
   SceneRobot robot;
@@ -379,7 +196,7 @@ Scene parse_scene(std::string_view text, std::string_view source) {
     throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
                                  e.source().begin.column, e.description()));
   }
-  const Reader r{std::string(source)};
+  const TomlReader r{std::string(source)};
   r.check_keys(doc, "", kTopKeys);
 
   Scene scene;

@@ -1,0 +1,279 @@
+#include "app/experiment.hpp"
+
+#include <array>
+#include <limits>
+#include <fstream>
+#include <sstream>
+
+#include "app/toml_reader.hpp"
+
+namespace sslrl::app {
+namespace {
+
+// experiments/exp1_stationary_ball.toml as a string literal, generated at configure time so
+// the embedded default and the shipped file can never differ.
+constexpr std::string_view kDefaultExperiment =
+#include "app/default_experiment.inc"
+    ;
+
+using Keys = std::span<const std::string_view>;
+
+constexpr std::array<std::string_view, 11> kTop = {"name", "title", "task", "world", "decision",
+                                                    "actions", "start", "reward", "mlp",
+                                                    "learning", "evaluation"};
+constexpr std::array<std::string_view, 2> kWorld = {"field", "model"};
+constexpr std::array<std::string_view, 4> kDecision = {"steps", "max_decisions", "d_max",
+                                                       "shot_timeout"};
+constexpr std::array<std::string_view, 6> kActions = {"directions_deg", "speeds", "omegas",
+                                                      "turn_in_place", "kick_speed",
+                                                      "plate_touch_fails"};
+constexpr std::array<std::string_view, 6> kStart = {"ball_x", "ball_y", "agent_distance",
+                                                    "agent_bearing_deg", "agent_heading_deg",
+                                                    "target_y"};
+constexpr std::array<std::string_view, 5> kReward = {"goal", "failure", "step", "shaping_weight",
+                                                     "staging_distance"};
+constexpr std::array<std::string_view, 4> kMlp = {"hidden", "c", "output", "seed"};
+constexpr std::array<std::string_view, 15> kLearning = {
+    "algorithm", "gamma", "epsilon_start", "epsilon_end", "epsilon_decay_episodes", "eta0",
+    "eta_tau", "backprop", "minibatch", "epochs", "momentum", "episodes_per_round",
+    "replay_window", "episodes", "seed"};
+constexpr std::array<std::string_view, 4> kEvaluation = {"test_seed", "test_episodes",
+                                                         "during_training", "every"};
+
+class Doc {
+ public:
+  Doc(const TomlReader& r, const toml::table& t, std::string path)
+      : r_(r), t_(t), path_(std::move(path)) {}
+
+  const toml::node* get(std::string_view key) const { return t_.get(key); }
+  std::string at(std::string_view key) const { return TomlReader::child(path_, key); }
+
+  void number(std::string_view key, double& out, double lo, double hi, std::string_view unit) const {
+    if (auto n = get(key)) out = r_.number_in(*n, at(key), lo, hi, unit);
+  }
+  template <class Int>
+  void integer(std::string_view key, Int& out, std::int64_t lo, std::int64_t hi) const {
+    if (auto n = get(key)) out = static_cast<Int>(r_.integer_in(*n, at(key), lo, hi));
+  }
+  void boolean(std::string_view key, bool& out) const {
+    if (auto n = get(key)) out = r_.boolean(*n, at(key));
+  }
+  void range(std::string_view key, tasks::Range& out, double lo, double hi, std::string_view unit) const {
+    if (auto n = get(key)) {
+      const sim::Vec2 v = r_.vec2(*n, at(key), unit);
+      if (v.x > v.y || v.x < lo || v.y > hi) {
+        r_.fail(*n, at(key), fmt::format("[{}, {}] must be an interval [lo, hi] inside [{}, {}] {}",
+                                         num(v.x), num(v.y), num(lo), num(hi), unit));
+      }
+      out = {v.x, v.y};
+    }
+  }
+  void list(std::string_view key, std::vector<double>& out, double lo, double hi,
+            std::string_view unit, std::size_t max_size = 64) const {
+    auto n = get(key);
+    if (!n) return;
+    auto a = n->as_array();
+    if (!a || a->empty() || a->size() > max_size) {
+      r_.fail(*n, at(key), fmt::format("expected an array of 1 to {} numbers{}", max_size,
+                                       unit.empty() ? "" : fmt::format(" ({})", unit)));
+    }
+    out.clear();
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      out.push_back(r_.number_in((*a)[i], fmt::format("{}[{}]", at(key), i), lo, hi, unit));
+    }
+  }
+  std::string_view string(std::string_view key) const {
+    auto n = get(key);
+    return n ? r_.string(*n, at(key)) : std::string_view{};
+  }
+  const toml::node* node(std::string_view key) const { return get(key); }
+
+ private:
+  const TomlReader& r_;
+  const toml::table& t_;
+  std::string path_;
+};
+
+Doc section(const TomlReader& r, const toml::table& doc, std::string_view key, Keys allowed,
+            const toml::table& empty) {
+  const toml::node* n = doc.get(key);
+  const toml::table& t = n ? r.table(*n, std::string(key)) : empty;
+  r.check_keys(t, std::string(key), allowed);
+  return Doc(r, t, std::string(key));
+}
+
+}  // namespace
+
+ExperimentConfig parse_experiment(std::string_view text, std::string_view source) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  const TomlReader r{std::string(source)};
+  r.check_keys(doc, "", kTop);
+  const toml::table empty;
+  ExperimentConfig x;
+  x.source = std::string(source);
+  x.text = std::string(text);
+  if (auto n = doc.get("name")) x.name = std::string(r.string(*n, "name"));
+  if (auto n = doc.get("title")) x.title = std::string(r.string(*n, "title"));
+  if (auto n = doc.get("task")) {
+    if (r.string(*n, "task") != "shoot") r.fail(*n, "task", "unknown task; allowed: shoot");
+  }
+  if (x.name.empty()) x.name = "experiment";
+
+  tasks::ShootTaskConfig& t = x.task;
+  {
+    const Doc w = section(r, doc, "world", kWorld, empty);
+    sim::FieldPreset field = sim::FieldPreset::thesis;
+    if (auto n = w.node("field")) {
+      const auto p = sim::parse_field_preset(r.string(*n, w.at("field")));
+      if (!p) r.fail(*n, w.at("field"), fmt::format("not a field preset; allowed: {}", sim::kFieldPresetNames));
+      field = *p;
+    }
+    t.model = sim::ModelParams{};
+    t.model.field = sim::field_preset(field);
+    if (auto n = w.node("model")) {
+      for (const ModelOverride& o : read_model_overrides(r, r.table(*n, "world.model"), "world.model")) {
+        set_param(t.model, *o.param, o.value);
+      }
+    }
+  }
+  {
+    const Doc d = section(r, doc, "decision", kDecision, empty);
+    d.integer("steps", t.decision_steps, 1, 600);
+    d.integer("max_decisions", t.max_decisions, 1, 100000);
+    d.number("d_max", t.d_max, 0.1, 20.0, "m");
+    d.number("shot_timeout", t.shot_timeout, 0.1, 60.0, "s");
+  }
+  {
+    const Doc a = section(r, doc, "actions", kActions, empty);
+    a.list("directions_deg", t.directions_deg, -360.0, 360.0, "deg");
+    a.list("speeds", t.speeds, 0.0, t.model.robot.max_speed, "m/s");
+    a.list("omegas", t.omegas, -t.model.robot.max_angular_speed, t.model.robot.max_angular_speed, "rad/s");
+    a.boolean("turn_in_place", t.include_turn_in_place);
+    a.number("kick_speed", t.kick_speed, 0.1, t.model.kicker.max_kick_speed, "m/s");
+    a.boolean("plate_touch_fails", t.plate_touch_fails);
+  }
+  {
+    const Doc s = section(r, doc, "start", kStart, empty);
+    const double hl = 0.5 * t.model.field.length, hw = 0.5 * t.model.field.width;
+    s.range("ball_x", t.ball_x, -hl, hl, "m");
+    s.range("ball_y", t.ball_y, -hw, hw, "m");
+    s.range("agent_distance", t.agent_distance, t.model.robot.radius + t.model.ball.radius + 0.01, t.d_max, "m");
+    s.range("agent_bearing_deg", t.agent_bearing_deg, -180.0, 180.0, "deg");
+    s.range("agent_heading_deg", t.agent_heading_deg, -180.0, 180.0, "deg");
+    const double g = 0.5 * t.model.field.goal_width;
+    s.number("target_y", t.target_y, -g, g, "m");
+  }
+  {
+    const Doc w = section(r, doc, "reward", kReward, empty);
+    w.number("goal", t.reward_goal, -100.0, 100.0, "");
+    w.number("failure", t.reward_failure, -100.0, 100.0, "");
+    w.number("step", t.reward_step, -10.0, 10.0, "");
+    w.number("shaping_weight", t.shaping_weight, 0.0, 10.0, "");
+    w.number("staging_distance", t.staging_distance, 0.0, 1.0, "m");
+  }
+  {
+    const Doc m = section(r, doc, "mlp", kMlp, empty);
+    if (auto n = m.node("hidden")) {
+      auto a = n->as_array();
+      if (!a || a->size() > 8) r.fail(*n, m.at("hidden"), "expected an array of 0 to 8 layer sizes");
+      x.mlp.hidden.clear();
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        x.mlp.hidden.push_back(static_cast<int>(r.integer_in((*a)[i], fmt::format("mlp.hidden[{}]", i), 1, 4096)));
+      }
+    }
+    m.number("c", x.mlp.c, 1e-3, 100.0, "");
+    if (auto n = m.node("output")) {
+      const std::string_view o = r.string(*n, m.at("output"));
+      if (o == "sigmoid") {
+        x.mlp.output = rl::OutputActivation::kSigmoid;
+      } else if (o == "linear") {
+        x.mlp.output = rl::OutputActivation::kLinear;
+      } else {
+        r.fail(*n, m.at("output"), "unknown output activation; allowed: sigmoid, linear");
+      }
+    } else {
+      x.mlp.output = rl::OutputActivation::kSigmoid;
+    }
+    m.integer("seed", x.mlp_seed, 0, std::numeric_limits<std::int64_t>::max());
+  }
+  rl::LearnerConfig& l = x.learner;
+  {
+    const Doc d = section(r, doc, "learning", kLearning, empty);
+    if (auto n = d.node("algorithm")) {
+      if (r.string(*n, d.at("algorithm")) != "td_value_iteration") {
+        r.fail(*n, d.at("algorithm"), "unknown algorithm; allowed: td_value_iteration");
+      }
+    }
+    d.number("gamma", l.gamma, 0.0, 1.0, "");
+    d.number("epsilon_start", l.epsilon.start, 0.0, 1.0, "");
+    d.number("epsilon_end", l.epsilon.end, 0.0, 1.0, "");
+    d.number("epsilon_decay_episodes", l.epsilon.decay_episodes, 0.0, 1e9, "episodes");
+    d.number("eta0", l.eta.eta0, 1e-9, 100.0, "");
+    d.number("eta_tau", l.eta.tau, 0.0, 1e9, "episodes");
+    if (auto n = d.node("backprop")) {
+      const std::string_view b = r.string(*n, d.at("backprop"));
+      if (b == "batch") {
+        l.backprop.mode = rl::BackpropMode::kBatch;
+      } else if (b == "sequential") {
+        l.backprop.mode = rl::BackpropMode::kSequential;
+      } else {
+        r.fail(*n, d.at("backprop"), "unknown mode; allowed: batch, sequential");
+      }
+    }
+    d.integer("minibatch", l.backprop.minibatch, 0, 1 << 20);
+    d.integer("epochs", l.backprop.epochs, 1, 1000);
+    d.number("momentum", l.backprop.momentum, 0.0, 0.999, "");
+    d.integer("episodes_per_round", l.episodes_per_round, 1, 100000);
+    d.integer("replay_window", l.replay_window, 1, 10000000);
+    d.integer("episodes", l.max_episodes, 1, 100000000);
+    d.integer("seed", l.seed, 0, std::numeric_limits<std::int64_t>::max());
+  }
+  {
+    const Doc e = section(r, doc, "evaluation", kEvaluation, empty);
+    e.integer("test_seed", l.test_seed, 0, std::numeric_limits<std::int64_t>::max());
+    e.integer("test_episodes", x.test_episodes, 1, 1000000);
+    l.test_episodes = 200;
+    e.integer("during_training", l.test_episodes, 0, 1000000);
+    l.eval_every_episodes = 1000;
+    e.integer("every", l.eval_every_episodes, 0, 100000000);
+  }
+  t.shaping_gamma = l.gamma;
+  // The learner's own cap sits above the task's timeout, which should end episodes first.
+  l.max_steps_per_episode = t.max_decisions + 1;
+  if (const std::string err = t.validate(); !err.empty()) {
+    throw InputError(fmt::format("{}: {}", source, err));
+  }
+  x.mlp.inputs = tasks::ShootTask::kNumFeatures;
+  x.mlp.outputs = 1;
+  try {
+    x.mlp.validate();
+    l.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(fmt::format("{}: {}", source, e.what()));
+  }
+  return x;
+}
+
+ExperimentConfig load_experiment_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot read the experiment file (does it exist?)", path));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_experiment(ss.str(), path);
+}
+
+std::string_view default_experiment_text() {
+  return kDefaultExperiment;
+}
+
+ExperimentConfig default_experiment() {
+  return parse_experiment(default_experiment_text(), "<embedded exp1_stationary_ball>");
+}
+
+}  // namespace sslrl::app

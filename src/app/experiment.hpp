@@ -1,0 +1,37 @@
+#pragma once
+// An experiment config (experiments/*.toml): the task, the MLP, the learner and the
+// evaluation, all from one file, validated with errors that name the file, the key and the
+// allowed range. docs/experiments.md describes the schema and every value.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "rl/learner.hpp"
+#include "rl/mlp.hpp"
+#include "tasks/shoot_task.hpp"
+
+namespace sslrl::app {
+
+struct ExperimentConfig {
+  std::string source;              // file path as given, or "<embedded exp1>"
+  std::string text;                // the TOML itself, stored in model files
+  std::string name;                // e.g. "exp1_stationary_ball"
+  std::string title;
+  tasks::ShootTaskConfig task;
+  rl::MlpShape mlp;                // inputs and outputs set from the task
+  std::uint64_t mlp_seed = 7;
+  rl::LearnerConfig learner;       // test_episodes = the evaluations during training
+  int test_episodes = 500;         // the final evaluation
+};
+
+// Throws InputError (app/scene.hpp) naming the source, line and key.
+ExperimentConfig parse_experiment(std::string_view text, std::string_view source);
+ExperimentConfig load_experiment_file(const std::string& path);
+
+// Experiment 1 as shipped in experiments/exp1_stationary_ball.toml, compiled in so the
+// README's main command runs without a file.
+std::string_view default_experiment_text();
+ExperimentConfig default_experiment();
+
+}  // namespace sslrl::app

@@ -1,0 +1,367 @@
+#include "app/train_command.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "app/atomic_file.hpp"
+#include "app/scene.hpp"
+#include "rl/model_file.hpp"
+#include "rl/td_value_iteration.hpp"
+
+namespace sslrl::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kModelFile = "model.sslrl";
+constexpr const char* kMetricsFile = "metrics.csv";
+constexpr const char* kEvalFile = "eval.json";
+constexpr const char* kConfigFile = "config.toml";
+constexpr const char* kWeightsFile = "weights.md";
+
+ExperimentConfig load_config(const std::string& path) {
+  return path.empty() ? default_experiment() : load_experiment_file(path);
+}
+
+int resolve_threads(int threads) {
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+void write_text_atomically(const fs::path& path, std::string_view text) {
+  AtomicFile f(path);
+  f.stream() << text;
+  f.commit();
+}
+
+rl::ModelInfo model_info(const ExperimentConfig& x, std::int64_t episodes, std::int64_t samples) {
+  rl::ModelInfo info;
+  info.feature_names = tasks::ShootTask::feature_names();
+  info.algorithm = "td_value_iteration";
+  info.training_config = x.learner;
+  info.episodes = episodes;
+  info.samples = samples;
+  info.extra = {{"experiment", x.name}, {"config_toml", x.text}};
+  return info;
+}
+
+std::string metrics_header() {
+  std::string h = "episodes,samples,seconds,test_episodes,successes,success_rate,ci95_lo,ci95_hi";
+  for (int o = tasks::kGoal + 1; o < tasks::kNumOutcomes; ++o) {
+    h += fmt::format(",{}", tasks::outcome_name(o));
+  }
+  return h + ",loss\n";
+}
+
+std::string metrics_row(std::int64_t episodes, std::int64_t samples, double seconds,
+                        const rl::EpisodeStats& s, double loss) {
+  const tasks::Interval ci = tasks::wilson_interval(s.successes(), s.episodes);
+  std::string row = fmt::format("{},{},{:.2f},{},{},{:.4f},{:.4f},{:.4f}", episodes, samples,
+                                seconds, s.episodes, s.successes(), s.success_rate(), ci.lo, ci.hi);
+  for (int o = tasks::kGoal + 1; o < tasks::kNumOutcomes; ++o) row += fmt::format(",{}", s.count(o));
+  return row + fmt::format(",{:.6g}\n", loss);
+}
+
+// A one-line progress display on a terminal: redrawn in place with \r. Elsewhere (a log
+// file, CI) one plain line per evaluation.
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled), tty_(isatty(STDERR_FILENO) != 0) {}
+
+  void update(const rl::Progress& p, std::int64_t start_episode) {
+    if (!enabled_ || !tty_) return;
+    const double done = static_cast<double>(p.episodes - start_episode);
+    const double total = static_cast<double>(p.max_episodes - start_episode);
+    const double frac = total > 0 ? done / total : 1.0;
+    const double eta = frac > 0 ? p.seconds * (1.0 - frac) / frac : 0.0;
+    const int width = 30;
+    const int filled = static_cast<int>(frac * width);
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.resize(width, '.');
+    std::string eval = p.last_evaluation
+                           ? fmt::format("test success {:.1f}%", 100.0 * p.last_evaluation->success_rate())
+                           : std::string("no evaluation yet");
+    fmt::print(stderr, "\r[{}] {}/{} episodes, {}, ETA {:.0f} s   ", bar, p.episodes,
+               p.max_episodes, eval, eta);
+  }
+  void evaluation(const rl::EpisodeStats& s, double seconds) {
+    if (!enabled_) return;
+    if (tty_) fmt::print(stderr, "\n");
+    fmt::print(stderr, "  after {} episodes ({:.1f} s): {}/{} test goals ({:.1f}%)\n",
+                s.after_episodes, seconds, s.successes(), s.episodes, 100.0 * s.success_rate());
+  }
+  void finish() {
+    if (enabled_ && tty_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  bool tty_;
+};
+
+}  // namespace
+
+std::string summary_line(std::string_view policy, const tasks::EvaluationSummary& s) {
+  const tasks::Interval ci = s.ci95();
+  std::string failures;
+  for (int o = tasks::kGoal + 1; o < tasks::kNumOutcomes; ++o) {
+    if (s.count(o) > 0) failures += fmt::format(" {} {},", tasks::outcome_name(o), s.count(o));
+  }
+  if (s.count(rl::kOutcomeTruncated) > 0) failures += fmt::format(" truncated {},", s.count(rl::kOutcomeTruncated));
+  if (!failures.empty()) failures.pop_back();
+  return fmt::format("{:<10} {:>4}/{} goals  {:5.1f}%  (95% CI {:.1f}-{:.1f}%)  mean time to goal {}  failures:{}",
+                     policy, s.successes, s.episodes, 100.0 * s.success_rate(), 100.0 * ci.lo,
+                     100.0 * ci.hi,
+                     s.mean_time_to_goal >= 0 ? fmt::format("{:.2f} s", s.mean_time_to_goal) : "-",
+                     failures.empty() ? " none" : failures);
+}
+
+std::string summary_json(const ExperimentConfig& x, std::string_view policy,
+                         const tasks::EvaluationSummary& s) {
+  nlohmann::json failures = nlohmann::json::object();
+  for (int o = tasks::kGoal + 1; o < tasks::kNumOutcomes; ++o) {
+    failures[std::string(tasks::outcome_name(o))] = s.count(o);
+  }
+  failures["truncated"] = s.count(rl::kOutcomeTruncated);
+  const tasks::Interval ci = s.ci95();
+  nlohmann::json j = {{"experiment", x.name},
+                      {"policy", policy},
+                      {"episodes", s.episodes},
+                      {"test_seed", x.learner.test_seed},
+                      {"successes", s.successes},
+                      {"success_rate", s.success_rate()},
+                      {"ci95", {ci.lo, ci.hi}},
+                      {"failures", failures},
+                      {"mean_time_to_goal_s", s.mean_time_to_goal >= 0 ? nlohmann::json(s.mean_time_to_goal)
+                                                                       : nlohmann::json(nullptr)}};
+  return j.dump(2);
+}
+
+tasks::EvaluationSummary evaluate_learned(const ExperimentConfig& x, const tasks::ShootTask& task,
+                                          const rl::Mlp& mlp, int episodes, int threads) {
+  rl::ThreadPool pool(resolve_threads(threads));
+  const auto seeds = rl::test_episode_seeds(x.learner.test_seed, episodes);
+  const double gamma = x.learner.gamma;
+  auto results = tasks::run_episodes(task, seeds, [&]() -> tasks::Stepper {
+    auto policy = std::make_shared<rl::ValueGreedyPolicy<tasks::ShootTask>>(task, mlp, gamma);
+    return [&task, policy](tasks::ShootState& s) { return task.step(s, (*policy)(s)); };
+  }, pool);
+  return tasks::summarize(results);
+}
+
+tasks::EvaluationSummary evaluate_handcoded(const ExperimentConfig& x, const tasks::ShootTask& task,
+                                            int episodes, int threads) {
+  rl::ThreadPool pool(resolve_threads(threads));
+  const auto seeds = rl::test_episode_seeds(x.learner.test_seed, episodes);
+  auto results = tasks::run_episodes(task, seeds, [&]() -> tasks::Stepper {
+    return [&task](tasks::ShootState& s) { return task.step_handcoded(s); };
+  }, pool);
+  return tasks::summarize(results);
+}
+
+tasks::EvaluationSummary evaluate_random(const ExperimentConfig& x, const tasks::ShootTask& task,
+                                         int episodes, int threads) {
+  rl::ThreadPool pool(resolve_threads(threads));
+  const auto seeds = rl::test_episode_seeds(x.learner.test_seed, episodes);
+  // The random policy draws from the episode's own generator in its state, so it is the same
+  // whatever the thread count.
+  auto results = tasks::run_episodes(task, seeds, [&]() -> tasks::Stepper {
+    return [&task](tasks::ShootState& s) {
+      const int a = static_cast<int>(s.world.rng.below(static_cast<std::uint64_t>(task.num_actions())));
+      return task.step(s, a);
+    };
+  }, pool);
+  return tasks::summarize(results);
+}
+
+CLI::App* add_train_command(CLI::App& app, TrainOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "train",
+      "Learn a skill with TD value iteration (thesis Algorithm 5/8) from an experiment config, "
+      "then evaluate it and the hand-coded baseline on the same fixed test episodes. Writes "
+      "DIR/model.sslrl, metrics.csv (one row per evaluation), eval.json, weights.md, config.toml.");
+  cmd->add_option("config", o.config,
+                  "Experiment config (TOML, see experiments/); default: the embedded Experiment 1")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o.out, "Run directory (default: runs/<experiment name>)");
+  cmd->add_option("--seed", o.seed, "Run seed (overrides [learning] seed)");
+  cmd->add_option("--threads", o.threads, "Rollout threads; 0 = all cores (results do not depend on it)")
+      ->check(CLI::Range(0, 256));
+  cmd->add_option("--episodes", o.episodes, "Training episodes (overrides [learning] episodes)")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{100000000}));
+  cmd->add_flag("--resume", o.resume,
+                "Continue from DIR/model.sslrl (the last checkpoint) instead of starting afresh");
+  cmd->add_flag("!--no-baseline", o.baseline, "Skip the hand-coded baseline's evaluation");
+  cmd->add_flag("--quiet", o.quiet, "No progress output");
+  return cmd;
+}
+
+CLI::App* add_eval_command(CLI::App& app, EvalOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "Evaluate a learned model or a baseline policy on an experiment's fixed test episodes");
+  cmd->add_option("config", o.config,
+                  "Experiment config (TOML); default: the embedded Experiment 1")
+      ->check(CLI::ExistingFile);
+  auto* model = cmd->add_option("--model", o.model, "Model file written by 'sslrl train'")
+                    ->check(CLI::ExistingFile);
+  auto* policy = cmd->add_option("--policy", o.policy, "A baseline instead of a model: handcoded or random")
+                     ->check(CLI::IsMember({"handcoded", "random"}));
+  model->excludes(policy);
+  policy->excludes(model);
+  cmd->add_option("--episodes", o.episodes, "Test episodes (default: the config's test_episodes)")
+      ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--json", o.json, "Write the result as JSON to this file");
+  cmd->add_option("--threads", o.threads, "Threads; 0 = all cores")->check(CLI::Range(0, 256));
+  return cmd;
+}
+
+int run_eval(const EvalOptions& o, std::ostream& out) {
+  if (o.model.empty() && o.policy.empty()) {
+    throw InputError("eval: give --model FILE or --policy handcoded|random");
+  }
+  if (!o.json.empty()) {
+    if (const std::string e = check_output_path(o.json); !e.empty()) throw InputError(fmt::format("--json: {}", e));
+  }
+  const ExperimentConfig x = load_config(o.config);
+  const tasks::ShootTask task(x.task);
+  const int episodes = o.episodes.value_or(x.test_episodes);
+  tasks::EvaluationSummary s;
+  std::string name;
+  if (!o.model.empty()) {
+    rl::LoadedModel m;
+    try {
+      m = rl::load_model(o.model, x.mlp);
+    } catch (const rl::ModelFileError& e) {
+      throw InputError(e.what());
+    }
+    s = evaluate_learned(x, task, m.mlp, episodes, o.threads);
+    name = "learned";
+  } else {
+    s = o.policy == "handcoded" ? evaluate_handcoded(x, task, episodes, o.threads)
+                                : evaluate_random(x, task, episodes, o.threads);
+    name = o.policy;
+  }
+  out << x.title << " (" << x.source << "), " << episodes << " test episodes from seed "
+      << x.learner.test_seed << "\n";
+  out << summary_line(name, s) << "\n";
+  if (!o.json.empty()) write_text_atomically(o.json, summary_json(x, name, s) + "\n");
+  return 0;
+}
+
+int run_train(const TrainOptions& o, std::ostream& out) {
+  ExperimentConfig x = load_config(o.config);
+  if (o.seed) x.learner.seed = *o.seed;
+  if (o.episodes) x.learner.max_episodes = *o.episodes;
+  x.learner.threads = resolve_threads(o.threads);
+  const fs::path dir = o.out.empty() ? fs::path("runs") / x.name : fs::path(o.out);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError(fmt::format("--out: cannot create the run directory {}: {}", dir.string(), ec.message()));
+  }
+  const fs::path model_path = dir / kModelFile;
+  const fs::path metrics_path = dir / kMetricsFile;
+
+  const tasks::ShootTask task(x.task);
+  rl::Mlp initial(x.mlp, x.mlp_seed);
+  std::int64_t start_episode = 0;
+  if (o.resume) {
+    if (!fs::exists(model_path)) {
+      throw InputError(fmt::format("--resume: {} has no checkpoint ({})", dir.string(), kModelFile));
+    }
+    try {
+      rl::LoadedModel m = rl::load_model(model_path, x.mlp);
+      initial = std::move(m.mlp);
+      start_episode = m.info.episodes;
+    } catch (const rl::ModelFileError& e) {
+      throw InputError(e.what());
+    }
+    if (start_episode >= x.learner.max_episodes) {
+      out << "checkpoint already has " << start_episode << " of " << x.learner.max_episodes
+          << " episodes; evaluating it\n";
+    }
+  }
+  write_text_atomically(dir / kConfigFile, x.text);
+  if (!o.resume || !fs::exists(metrics_path)) write_text_atomically(metrics_path, metrics_header());
+
+  out << x.title << "\n  " << task.num_actions() << " actions, " << task.num_features()
+      << " state variables, MLP " << x.mlp.describe() << ", " << x.learner.max_episodes
+      << " episodes on " << x.learner.threads << " threads"
+      << (start_episode > 0 ? fmt::format(", resuming after episode {}", start_episode) : "")
+      << "\n" << std::flush;
+
+  rl::TdValueIteration<tasks::ShootTask> learner(task, x.learner, std::move(initial),
+                                                 rl::TdValueIterationAlgorithm<tasks::ShootTask>{},
+                                                 start_episode);
+  ProgressBar bar(!o.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto seconds = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  auto checkpoint = [&](const rl::Mlp& mlp) {
+    rl::save_model(model_path, mlp, model_info(x, learner.episodes_done(), learner.samples_collected()));
+  };
+  std::int64_t last_checkpoint = start_episode;
+  rl::Callbacks cb;
+  cb.on_round = [&](const rl::Progress& p) {
+    bar.update(p, start_episode);
+    // A checkpoint every 500 episodes bounds what an interruption can lose.
+    if (p.episodes - last_checkpoint >= 500) {
+      checkpoint(*p.mlp);
+      last_checkpoint = p.episodes;
+    }
+  };
+  cb.on_evaluation = [&](const rl::EpisodeStats& s, const rl::Mlp& mlp) {
+    bar.evaluation(s, seconds());
+    std::ofstream(metrics_path, std::ios::app)
+        << metrics_row(s.after_episodes, learner.samples_collected(), seconds(), s,
+                       learner.progress().loss);
+    checkpoint(mlp);
+    last_checkpoint = learner.episodes_done();
+  };
+  rl::TrainReport report;
+  try {
+    report = learner.train(cb);
+  } catch (const rl::DivergenceError& e) {
+    bar.finish();
+    checkpoint(learner.mlp());
+    throw std::runtime_error(fmt::format("{} (checkpoint kept in {})", e.what(), model_path.string()));
+  }
+  bar.finish();
+  checkpoint(learner.mlp());
+  const double train_seconds = seconds();
+  write_text_atomically(dir / kWeightsFile,
+                        rl::weights_markdown(learner.mlp(), model_info(x, learner.episodes_done(),
+                                                                       learner.samples_collected())));
+
+  out << fmt::format("trained {} episodes ({} samples) in {:.1f} s\n", learner.episodes_done(),
+                     learner.samples_collected(), train_seconds);
+  out << "evaluating on " << x.test_episodes << " test episodes (seed " << x.learner.test_seed
+      << ")\n";
+  const tasks::EvaluationSummary learned =
+      evaluate_learned(x, task, learner.mlp(), x.test_episodes, x.learner.threads);
+  out << summary_line("learned", learned) << "\n";
+  nlohmann::json eval = {{"learned", nlohmann::json::parse(summary_json(x, "learned", learned))},
+                         {"training", {{"episodes", learner.episodes_done()},
+                                       {"samples", learner.samples_collected()},
+                                       {"seconds", train_seconds},
+                                       {"threads", x.learner.threads}}}};
+  if (o.baseline) {
+    const tasks::EvaluationSummary hand = evaluate_handcoded(x, task, x.test_episodes, x.learner.threads);
+    out << summary_line("handcoded", hand) << "\n";
+    eval["handcoded"] = nlohmann::json::parse(summary_json(x, "handcoded", hand));
+  }
+  write_text_atomically(dir / kEvalFile, eval.dump(2) + "\n");
+  out << "report: " << (dir / kEvalFile).string() << ", learning curve " << metrics_path.string()
+      << ", model " << model_path.string() << "\n";
+  return 0;
+}
+
+}  // namespace sslrl::app

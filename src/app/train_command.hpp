@@ -1,0 +1,57 @@
+#pragma once
+// `sslrl train` and `sslrl eval`: learn a skill from an experiment config with TD value
+// iteration, and evaluate a learned model or a baseline on the experiment's fixed test
+// episodes.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "app/experiment.hpp"
+#include "tasks/evaluation.hpp"
+
+namespace sslrl::app {
+
+struct TrainOptions {
+  std::string config;          // experiment file; empty: the embedded Experiment 1
+  std::string out;             // run directory; empty: runs/<experiment name>
+  std::optional<std::uint64_t> seed;
+  int threads = 0;             // 0: all cores
+  bool resume = false;
+  std::optional<std::int64_t> episodes;  // override of [learning] episodes
+  bool baseline = true;        // also evaluate the hand-coded skill on the same episodes
+  bool quiet = false;          // no progress bar
+};
+
+struct EvalOptions {
+  std::string config;
+  std::string model;           // model file of a learned skill
+  std::string policy;          // "handcoded" or "random" instead of --model
+  std::optional<int> episodes; // default: the config's test_episodes
+  std::string json;            // write the result here
+  int threads = 0;
+};
+
+CLI::App* add_train_command(CLI::App& app, TrainOptions& options);
+CLI::App* add_eval_command(CLI::App& app, EvalOptions& options);
+int run_train(const TrainOptions& options, std::ostream& out);
+int run_eval(const EvalOptions& options, std::ostream& out);
+
+// Policies on the experiment's test episodes.
+tasks::EvaluationSummary evaluate_learned(const ExperimentConfig& x, const tasks::ShootTask& task,
+                                          const rl::Mlp& mlp, int episodes, int threads);
+tasks::EvaluationSummary evaluate_handcoded(const ExperimentConfig& x, const tasks::ShootTask& task,
+                                            int episodes, int threads);
+tasks::EvaluationSummary evaluate_random(const ExperimentConfig& x, const tasks::ShootTask& task,
+                                         int episodes, int threads);
+
+// {experiment, policy, episodes, successes, success_rate, ci95, failures{...},
+//  mean_time_to_goal_s}
+std::string summary_json(const ExperimentConfig& x, std::string_view policy,
+                         const tasks::EvaluationSummary& s);
+// One line: "learned: 489/500 goals, 97.8% (95% CI 96.1-98.8%), mean time to goal 2.31 s; ..."
+std::string summary_line(std::string_view policy, const tasks::EvaluationSummary& s);
+
+}  // namespace sslrl::app
