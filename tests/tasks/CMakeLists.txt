@@ -1,4 +1,5 @@
 sslrl_add_test_suite(tasks_tests
   SOURCES
     shoot_task_test.cpp
+    evaluation_test.cpp
   LIBS sslrl::tasks)
