@@ -2,6 +2,7 @@ sslrl_add_test_suite(app_tests
   SOURCES
     atomic_file_test.cpp
     bench_command_test.cpp
+    experiment_test.cpp
     main_test.cpp
     model_params_test.cpp
     option_values_test.cpp
@@ -13,5 +14,6 @@ sslrl_add_test_suite(app_tests
 # main_test.cpp runs the real binary as a subprocess; scene tests read the shipped example.
 target_compile_definitions(app_tests PRIVATE
   SSLRL_BINARY="$<TARGET_FILE:sslrl>"
-  SSLRL_EXAMPLE_SCENE="${PROJECT_SOURCE_DIR}/src/app/scenes/example_shot.toml")
+  SSLRL_EXAMPLE_SCENE="${PROJECT_SOURCE_DIR}/src/app/scenes/example_shot.toml"
+  SSLRL_EXP1_CONFIG="${PROJECT_SOURCE_DIR}/experiments/exp1_stationary_ball.toml")
 add_dependencies(app_tests sslrl)

@@ -170,3 +170,85 @@ TEST(Main, BenchWithInvalidFilterExitsTwo) {
 
 }  // namespace
 }  // namespace sslrl::app
+
+namespace sslrl::app {
+namespace {
+
+TEST(MainTrain, TrainsEvaluatesAndWritesEveryOutputFile) {
+  testing::ScratchDir dir;
+  const std::string run_dir = dir.file("run");
+  const Result r = run(dir, {"train", "--episodes", "60", "--out", run_dir, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("learned"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("handcoded"), std::string::npos) << r.out;
+  for (const char* f : {"model.sslrl", "metrics.csv", "eval.json", "weights.md", "config.toml"}) {
+    EXPECT_TRUE(std::filesystem::exists(run_dir + "/" + f)) << f;
+  }
+  const auto eval = nlohmann::json::parse(testing::read_file(run_dir + "/eval.json"));
+  for (const char* who : {"learned", "handcoded"}) {
+    const auto& e = eval.at(who);
+    EXPECT_EQ(e.at("episodes").get<int>(), 500);
+    EXPECT_EQ(e.at("experiment").get<std::string>(), "exp1_stationary_ball");
+    EXPECT_TRUE(e.at("failures").contains("pushed"));
+    EXPECT_EQ(e.at("ci95").size(), 2u);
+    const double rate = e.at("success_rate").get<double>();
+    EXPECT_GE(rate, e.at("ci95")[0].get<double>());
+    EXPECT_LE(rate, e.at("ci95")[1].get<double>());
+  }
+  EXPECT_EQ(eval.at("training").at("episodes").get<int>(), 60);
+  // metrics.csv: the header and one row per evaluation (the final one at least).
+  EXPECT_GE(lines(testing::read_file(run_dir + "/metrics.csv")), 2);
+
+  // The model evaluates alone, with the same figures as train printed.
+  const std::string json = dir.file("eval.json");
+  const Result e = run(dir, {"eval", "--model", run_dir + "/model.sslrl", "--json", json});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const auto j = nlohmann::json::parse(testing::read_file(json));
+  EXPECT_EQ(j.at("successes"), eval.at("learned").at("successes"));
+
+  // Resume continues from the checkpoint's episode count.
+  const Result again = run(dir, {"train", "--episodes", "80", "--out", run_dir, "--resume",
+                                 "--quiet", "--no-baseline"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("resuming after episode 60"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("trained 80 episodes"), std::string::npos) << again.out;
+}
+
+TEST(MainTrain, EvalOfABaselinePrintsItsRate) {
+  testing::ScratchDir dir;
+  const Result r = run(dir, {"eval", "--policy", "handcoded", "--episodes", "50"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("handcoded"), std::string::npos);
+  EXPECT_NE(r.out.find("/50 goals"), std::string::npos) << r.out;
+}
+
+TEST(MainTrain, CorruptedModelIsRefusedWithExitTwo) {
+  testing::ScratchDir dir;
+  const std::string bad = dir.file("bad.sslrl");
+  testing::write_file(bad, "SSLRLMLP this is not a model");
+  const Result r = run(dir, {"eval", "--model", bad});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("bad.sslrl"), std::string::npos) << r.err;
+}
+
+TEST(MainTrain, EvalWithoutModelOrPolicyExitsTwo) {
+  testing::ScratchDir dir;
+  const Result r = run(dir, {"eval"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
+}
+
+TEST(MainTrain, BadExperimentFileExitsTwoAndCreatesNoRun) {
+  testing::ScratchDir dir;
+  const std::string cfg = dir.file("bad.toml");
+  testing::write_file(cfg, "[learning]\ngamma = 2.0\n");
+  const std::string run_dir = dir.file("run");
+  const Result r = run(dir, {"train", cfg, "--out", run_dir});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("learning.gamma"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(run_dir));
+}
+
+}  // namespace
+}  // namespace sslrl::app
