@@ -56,7 +56,6 @@ constexpr std::array kParams = {
     param(&FieldParams::line_thickness, "line_thickness", 0.0, 0.1, "m"),
 
     param(&BallParams::radius, "radius", 0.005, 0.2, "m"),
-    param(&BallParams::mass, "mass", 0.001, 10.0, "kg"),
     param(&BallParams::sliding_deceleration, "sliding_deceleration", 0.0, 100.0, "m/s^2"),
     param(&BallParams::rolling_deceleration, "rolling_deceleration", 0.0, 100.0, "m/s^2"),
     param(&BallParams::slide_to_roll_ratio, "slide_to_roll_ratio", 0.0, 1.0, ""),
@@ -66,7 +65,6 @@ constexpr std::array kParams = {
 
     param(&RobotParams::radius, "radius", 0.02, 0.5, "m"),
     param(&RobotParams::front_distance, "front_distance", 0.0, 0.5, "m"),
-    param(&RobotParams::mass, "mass", 0.01, 100.0, "kg"),
     param(&RobotParams::max_speed, "max_speed", 0.0, 20.0, "m/s"),
     param(&RobotParams::max_acceleration, "max_acceleration", 0.0, 100.0, "m/s^2"),
     param(&RobotParams::max_angular_speed, "max_angular_speed", 0.0, 100.0, "rad/s"),

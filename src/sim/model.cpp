@@ -133,7 +133,6 @@ std::string validate(const ModelParams& p) {
   check(e, "field.line_thickness", f.line_thickness, 0.0, 0.1, "m");
   const BallParams& b = p.ball;
   check(e, "ball.radius", b.radius, 0.005, 0.2, "m");
-  check(e, "ball.mass", b.mass, 0.001, 10.0, "kg");
   check(e, "ball.sliding_deceleration", b.sliding_deceleration, 0.0, 100.0, "m/s^2");
   check(e, "ball.rolling_deceleration", b.rolling_deceleration, 0.0, 100.0, "m/s^2");
   check(e, "ball.slide_to_roll_ratio", b.slide_to_roll_ratio, 0.0, 1.0, "");
@@ -143,7 +142,6 @@ std::string validate(const ModelParams& p) {
   const RobotParams& r = p.robot;
   check(e, "robot.radius", r.radius, 0.02, 0.5, "m");
   check(e, "robot.front_distance", r.front_distance, 0.0, r.radius, "m (at most robot.radius)");
-  check(e, "robot.mass", r.mass, 0.01, 100.0, "kg");
   check(e, "robot.max_speed", r.max_speed, 0.0, 20.0, "m/s");
   check(e, "robot.max_acceleration", r.max_acceleration, 0.0, 100.0, "m/s^2");
   check(e, "robot.max_angular_speed", r.max_angular_speed, 0.0, 100.0, "rad/s");

@@ -40,7 +40,6 @@ FieldParams field_preset(FieldPreset preset);
 
 struct BallParams {
   double radius = 0.0215;               // m
-  double mass = 0.046;                  // kg
   double sliding_deceleration = 3.43;   // m/s^2, mu_slide 0.35 * g
   double rolling_deceleration = 0.49;   // m/s^2
   double slide_to_roll_ratio = 5.0 / 7.0;  // rolling starts when speed falls to this share
@@ -52,7 +51,6 @@ struct BallParams {
 struct RobotParams {
   double radius = 0.09;                 // m
   double front_distance = 0.075;        // m, centre to the flat kicker plate
-  double mass = 2.0;                    // kg, for robot-robot collisions
   double max_speed = 3.5;               // m/s
   double max_acceleration = 4.0;        // m/s^2, applied to the velocity error vector
   double max_angular_speed = 10.0;      // rad/s
