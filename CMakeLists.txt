@@ -39,6 +39,7 @@ find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
 
 # Layers, bottom up (docs/architecture.md): arrows point down only.
+add_subdirectory(src/common)
 add_subdirectory(src/sim)
 add_subdirectory(src/rl)
 add_subdirectory(src/skills)

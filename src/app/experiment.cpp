@@ -105,13 +105,7 @@ Doc section(const TomlReader& r, const toml::table& doc, std::string_view key, K
 }  // namespace
 
 ExperimentConfig parse_experiment(std::string_view text, std::string_view source) {
-  toml::table doc;
-  try {
-    doc = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  const toml::table doc = parse_toml(text, source);
   const TomlReader r{std::string(source)};
   r.check_keys(doc, "", kTop);
   const toml::table empty;

@@ -189,13 +189,7 @@ std::optional<sim::KickMode> parse_kick_mode(std::string_view name) {
 }
 
 Scene parse_scene(std::string_view text, std::string_view source) {
-  toml::table doc;
-  try {
-    doc = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
-                                 e.source().begin.column, e.description()));
-  }
+  const toml::table doc = parse_toml(text, source);
   const TomlReader r{std::string(source)};
   r.check_keys(doc, "", kTopKeys);
 

@@ -74,4 +74,13 @@ std::vector<ModelOverride> read_model_overrides(const TomlReader& r, const toml:
   return out;
 }
 
+toml::table parse_toml(std::string_view text, std::string_view source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", source, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+}
+
 }  // namespace sslrl::app

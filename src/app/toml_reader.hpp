@@ -148,6 +148,9 @@ class TomlReader {
 };
 
 
+// Parses a TOML document; a syntax error throws InputError "source:line:column: ...".
+toml::table parse_toml(std::string_view text, std::string_view source);
+
 // The [model.<section>] overrides of a document under `path` (key = sim::...Params member).
 std::vector<ModelOverride> read_model_overrides(const TomlReader& r, const toml::table& model,
                                                 const std::string& path);

@@ -9,5 +9,5 @@ add_library(sslrl_rl
 add_library(sslrl::rl ALIAS sslrl_rl)
 target_include_directories(sslrl_rl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sslrl_rl
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
+  PUBLIC sslrl::common Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PRIVATE sslrl::options)

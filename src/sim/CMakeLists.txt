@@ -7,4 +7,4 @@ add_library(sslrl_sim
   commands.cpp)
 add_library(sslrl::sim ALIAS sslrl_sim)
 target_include_directories(sslrl_sim PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(sslrl_sim PRIVATE sslrl::options fmt::fmt)
+target_link_libraries(sslrl_sim PUBLIC sslrl::common PRIVATE sslrl::options fmt::fmt)
