@@ -20,6 +20,11 @@ using sslrl::rl::Mlp;
 using sslrl::rl::MlpShape;
 using sslrl::rl::RowMatrix;
 
+// A throughput counter: `sslrl bench` shows counter NAME as "NAME/s" (docs/cli.md).
+benchmark::Counter rate(benchmark::IterationCount n) {
+  return benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate);
+}
+
 RowMatrix random_rows(int rows, int cols, std::uint64_t seed) {
   sslrl::rl::Rng r(seed);
   RowMatrix x(rows, cols);
@@ -42,6 +47,7 @@ void BM_MlpForwardBatch100(benchmark::State& state) {
   sslrl::rl::MlpWorkspace ws;
   for (auto _ : state) benchmark::DoNotOptimize(m.forward(x, ws).data());
   state.SetItemsProcessed(state.iterations() * 100);  // rows
+  state.counters["rows"] = rate(state.iterations() * 100);
 }
 BENCHMARK(BM_MlpForwardBatch100)->Arg(1)->Arg(2);
 
@@ -52,6 +58,7 @@ void BM_MlpForwardSingle(benchmark::State& state) {
   const std::span<const double> row(x.data(), 8);
   for (auto _ : state) benchmark::DoNotOptimize(m.value(row, ws));
   state.SetItemsProcessed(state.iterations());
+  state.counters["rows"] = rate(state.iterations());
 }
 BENCHMARK(BM_MlpForwardSingle)->Arg(1)->Arg(2);
 
@@ -65,6 +72,7 @@ void BM_MlpBackpropBatchEpoch1000(benchmark::State& state) {
     benchmark::DoNotOptimize(bp.batch_update(m, x, t, sslrl::rl::no_mask(), 1e-3));
   }
   state.SetItemsProcessed(state.iterations() * 1000);  // samples
+  state.counters["samples"] = rate(state.iterations() * 1000);
 }
 BENCHMARK(BM_MlpBackpropBatchEpoch1000)->Arg(1)->Arg(2);
 
@@ -78,6 +86,7 @@ void BM_MlpBackpropSequentialEpoch1000(benchmark::State& state) {
     benchmark::DoNotOptimize(bp.sequential_epoch(m, x, t, sslrl::rl::no_mask(), 1e-3));
   }
   state.SetItemsProcessed(state.iterations() * 1000);
+  state.counters["samples"] = rate(state.iterations() * 1000);
 }
 BENCHMARK(BM_MlpBackpropSequentialEpoch1000)->Arg(1);
 
@@ -95,6 +104,7 @@ void BM_MlpTdDecideChain100Actions(benchmark::State& state) {
     cell = cell == 6 ? 0 : cell + 1;
   }
   state.SetItemsProcessed(state.iterations());  // control steps
+  state.counters["decisions"] = rate(state.iterations());
 }
 BENCHMARK(BM_MlpTdDecideChain100Actions);
 
@@ -121,6 +131,7 @@ void BM_MlpQStepChain100Actions(benchmark::State& state) {
     benchmark::DoNotOptimize(t.reward);
   }
   state.SetItemsProcessed(state.iterations());
+  state.counters["decisions"] = rate(state.iterations());
 }
 BENCHMARK(BM_MlpQStepChain100Actions);
 

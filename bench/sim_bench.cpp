@@ -18,6 +18,11 @@ namespace {
 
 constexpr int kResetPeriod = 600;  // control steps: 10 s of play
 
+// One iteration is one control step: `sslrl bench` shows this counter as "control steps/s".
+benchmark::Counter steps_rate(const benchmark::State& bs) {
+  return benchmark::Counter(static_cast<double>(bs.iterations()), benchmark::Counter::kIsRate);
+}
+
 // Robots circle at varying speeds and kick when they can; the ball starts rolling.
 void set_commands(const State& s, Commands& c, std::uint64_t t) {
   for (int i = 0; i < s.num_robots; ++i) {
@@ -57,6 +62,7 @@ void run_scene(benchmark::State& bs, FieldPreset field, int blue, int yellow) {
   }
   benchmark::DoNotOptimize(s);
   bs.SetItemsProcessed(bs.iterations());
+  bs.counters["control_steps"] = steps_rate(bs);
   bs.counters["events_per_step"] = static_cast<double>(events) / static_cast<double>(t);
   bs.counters["substeps"] = m.timing.substeps;
 }
@@ -76,18 +82,30 @@ void BM_CloneState(benchmark::State& bs) {
     benchmark::DoNotOptimize(dst);
   }
   bs.SetItemsProcessed(bs.iterations());
+  bs.counters["clones"] =
+      benchmark::Counter(static_cast<double>(bs.iterations()), benchmark::Counter::kIsRate);
   bs.counters["bytes"] = sizeof(State);
 }
 
 // The floor a lean design is measured against: one ball and one robot as plain structs,
 // ten sub-steps of Euler motion with a circle-circle test and a wall clamp, nothing else.
+// Like the scenes, the bodies restart every kResetPeriod steps: left alone, the ball's
+// velocity (x 0.9995 per sub-step) decays into subnormal numbers after about 150,000 steps
+// and stays there (the product rounds back to itself), and the loop then measures the
+// subnormal-arithmetic penalty instead (about 120 ns per step instead of 43 ns here).
 void BM_Baseline_PlainLoop(benchmark::State& bs) {
   struct Body { double x, y, vx, vy; };
-  Body ball{0.1, 0.2, 2.0, 1.0};
-  Body robot{-0.5, 0.0, 0.0, 0.0};
+  const Body ball0{0.1, 0.2, 2.0, 1.0};
+  const Body robot0{-0.5, 0.0, 0.0, 0.0};
+  Body ball = ball0;
+  Body robot = robot0;
   const double h = 1.0 / 600.0;
   std::uint64_t t = 0;
   for (auto _ : bs) {
+    if (t % kResetPeriod == 0) {
+      ball = ball0;
+      robot = robot0;
+    }
     const double phase = 0.01 * static_cast<double>(t++);
     robot.vx = 2.0 * std::cos(phase);
     robot.vy = 2.0 * std::sin(1.3 * phase);
@@ -114,6 +132,7 @@ void BM_Baseline_PlainLoop(benchmark::State& bs) {
     benchmark::DoNotOptimize(ball);
   }
   bs.SetItemsProcessed(bs.iterations());
+  bs.counters["control_steps"] = steps_rate(bs);
 }
 
 BENCHMARK(BM_Baseline_PlainLoop);

@@ -1,0 +1,134 @@
+// Task benchmarks: the cost of one TD value iteration decision in Experiment 1 (shooting a
+// stationary ball) and of drawing its start state.
+//
+// A decision (rl::Lookahead<ShootTask>::decide) clones the state once per action, steps each
+// clone (the action held for decision_steps control steps, plus the play-out of the shot if
+// the clone kicks), writes its features and evaluates all |A| rows in one MLP forward pass.
+//
+// The states decided from are precomputed: for several seeds, the start state and every
+// later state of an episode driven by the hand-coded shooter (so states close to the ball,
+// where actions kick and shots are played out, are included); the timed loop cycles through
+// the list. The simulator control steps a decision costs are read from the world step
+// counters of the |A| clones (sim::State::step), in the timed loop (|A| loads and adds).
+
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "rl/mlp.hpp"
+#include "rl/rng.hpp"
+#include "rl/td_value_iteration.hpp"
+#include "sim/vec2.hpp"
+#include "tasks/shoot_task.hpp"
+
+namespace sslrl::tasks {
+namespace {
+
+constexpr double kGamma = 0.97;    // experiments/exp1_stationary_ball.toml
+constexpr double kEpsilon = 0.1;   // within its schedule (0.3 -> 0.02); costs one draw
+constexpr int kSeeds = 24;
+constexpr double kNearBall = 0.3;  // m: a state counts as "near the ball" below this D
+
+// Experiment 1's task as experiments/exp1_stationary_ball.toml sets it (the thesis field,
+// 8 directions x 3 speeds x 5 omegas + 5 turns in place = 125 actions, shaping on), with
+// the decision period as a parameter.
+ShootTaskConfig exp1_config(int decision_steps) {
+  ShootTaskConfig c;
+  c.decision_steps = decision_steps;
+  c.max_decisions = 32;
+  c.d_max = 2.0;
+  c.shot_timeout = 3.0;
+  c.speeds = {0.25, 0.75, 1.5};
+  c.omegas = {-2.0, -0.6, 0.0, 0.6, 2.0};
+  c.include_turn_in_place = true;
+  c.kick_speed = 5.0;
+  c.shaping_weight = 0.3;
+  c.staging_distance = 0.1;
+  c.shaping_gamma = kGamma;
+  return c;
+}
+
+// Experiment 1's network: features -> 40 sigmoid -> 1 sigmoid, seeded.
+rl::Mlp exp1_mlp(const ShootTask& task) {
+  return rl::Mlp({.inputs = task.num_features(),
+                  .hidden = {40},
+                  .outputs = 1,
+                  .output = rl::OutputActivation::kSigmoid},
+                 7);
+}
+
+// Every non-terminal state of kSeeds hand-coded episodes of Experiment 1 (15-step decisions).
+std::vector<ShootState> decision_states() {
+  const ShootTask task(exp1_config(15));
+  std::vector<ShootState> states;
+  for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
+    ShootState s = task.reset(seed);
+    rl::Transition t;
+    while (!t.terminal) {
+      states.push_back(s);
+      t = task.step_handcoded(s);
+    }
+  }
+  return states;
+}
+
+void run_decide(benchmark::State& bs, int decision_steps) {
+  const ShootTask task(exp1_config(decision_steps));
+  const rl::Mlp mlp = exp1_mlp(task);
+  const std::vector<ShootState> states = decision_states();
+  rl::Lookahead<ShootTask> look(task);
+  rl::Rng rng(1);
+  const int na = task.num_actions();
+  std::size_t next = 0;
+  std::uint64_t control_steps = 0;
+  std::uint64_t greedy_sum = 0;
+  for (auto _ : bs) {
+    const ShootState& s = states[next];
+    const auto d = look.decide(task, mlp, s, kGamma, kEpsilon, rng);
+    for (int a = 0; a < na; ++a) control_steps += look.next_state(a).world.step - s.world.step;
+    greedy_sum += static_cast<std::uint64_t>(d.greedy_action);
+    next = next + 1 == states.size() ? 0 : next + 1;
+  }
+  benchmark::DoNotOptimize(greedy_sum);
+  int near = 0;
+  for (const ShootState& s : states) {
+    const sim::Vec2 rel = s.world.ball.pos - s.world.robots[ShootTask::kAgent].pos;
+    if (sim::norm(rel) < kNearBall) ++near;
+  }
+  const auto n = static_cast<double>(bs.iterations());
+  bs.SetItemsProcessed(bs.iterations());
+  bs.counters["decisions"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  bs.counters["actions_per_decision"] = na;
+  bs.counters["decision_steps"] = decision_steps;
+  bs.counters["control_steps_per_decision"] = static_cast<double>(control_steps) / n;
+  bs.counters["states"] = static_cast<double>(states.size());
+  bs.counters["states_near_ball"] = near;
+}
+
+// Experiment 1 as trained: each action held for 15 control steps (0.25 s).
+void BM_Decide_Exp1(benchmark::State& bs) { run_decide(bs, 15); }
+// The same with one control step per action: clone + 1 step + features + one MLP row per
+// action (plus the play-out when a clone kicks). Comparable with "50,000 decisions/s at
+// |A| around 100", which assumed one control step per action.
+void BM_Decide_Exp1_OneStepActions(benchmark::State& bs) { run_decide(bs, 1); }
+
+void BM_ShootTask_Reset(benchmark::State& bs) {
+  const ShootTask task(exp1_config(15));
+  std::uint64_t seed = 0;
+  for (auto _ : bs) {
+    ShootState s = task.reset(++seed);
+    benchmark::DoNotOptimize(s);
+  }
+  bs.SetItemsProcessed(bs.iterations());
+  bs.counters["resets"] =
+      benchmark::Counter(static_cast<double>(bs.iterations()), benchmark::Counter::kIsRate);
+  bs.counters["state_bytes"] = sizeof(ShootState);
+}
+
+BENCHMARK(BM_Decide_Exp1);
+BENCHMARK(BM_Decide_Exp1_OneStepActions);
+BENCHMARK(BM_ShootTask_Reset);
+
+}  // namespace
+}  // namespace sslrl::tasks
