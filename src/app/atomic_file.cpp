@@ -63,4 +63,13 @@ std::string check_output_path(const std::string& path) {
   return {};
 }
 
+std::unique_ptr<AtomicFile> open_json_output(const std::string& path) {
+  try {
+    return std::make_unique<AtomicFile>(path);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sslrl: error: --json: {}\n", e.what());
+    return nullptr;
+  }
+}
+
 }  // namespace sslrl::app

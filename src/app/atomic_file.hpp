@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 namespace sslrl::app {
@@ -33,6 +34,10 @@ class AtomicFile {
   std::ofstream out_;
   bool committed_ = false;
 };
+
+// Opens the AtomicFile for a --json option; on failure prints "sslrl: error: --json: ..."
+// to stderr and returns null (the command then exits 1).
+std::unique_ptr<AtomicFile> open_json_output(const std::string& path);
 
 // Empty if `path` can be an output file (its directory exists, it is not a directory); else
 // one line saying why not. For option checks, before any work is done.

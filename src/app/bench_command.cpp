@@ -244,12 +244,8 @@ int run_bench(const BenchOptions& o, std::ostream& out) {
 
   std::unique_ptr<AtomicFile> file;
   if (!o.json_path.empty()) {
-    try {
-      file = std::make_unique<AtomicFile>(o.json_path);
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "sslrl: error: --json: {}\n", e.what());
-      return 1;
-    }
+    file = open_json_output(o.json_path);
+    if (!file) return 1;
   }
 
   fmt::print(out, "running {} benchmark case{} (at least {} s each)\n", selected.names.size(),

@@ -188,12 +188,8 @@ int run_sim(const SimOptions& o, std::ostream& out) {
   std::unique_ptr<AtomicFile> file;
   std::unique_ptr<TrajectoryWriter> writer;
   if (!o.json_path.empty()) {
-    try {
-      file = std::make_unique<AtomicFile>(o.json_path);
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "sslrl: error: --json: {}\n", e.what());
-      return 1;
-    }
+    file = open_json_output(o.json_path);
+    if (!file) return 1;
     writer = std::make_unique<TrajectoryWriter>(file->stream(), scene, runner);
     writer->frame(runner);
   }
