@@ -131,11 +131,12 @@ sim::RobotCommand ShootTask::command(int action) const {
   return cmd;
 }
 
-int ShootTask::play_out_shot(State& s) const {
+int ShootTask::play_out_shot(State& s, const FrameObserver* on_frame) const {
   sim::Commands stop;  // the agent stands still, kicker off
   const int max_steps = static_cast<int>(config_.shot_timeout / model_.timing.dt);
   for (int i = 0; i < max_steps; ++i) {
     const sim::StepEvents ev = sim::step(model_, s.world, stop);
+    if (on_frame) (*on_frame)(s.world, ev);
     if (const sim::Event* g = ev.find(sim::EventType::goal)) {
       if (g->side > 0) {
         s.goal_step = static_cast<std::int32_t>(s.world.step);
@@ -150,7 +151,8 @@ int ShootTask::play_out_shot(State& s) const {
 }
 
 template <class CommandFn>
-rl::Transition ShootTask::advance(State& s, CommandFn&& command_at) const {
+rl::Transition ShootTask::advance(State& s, CommandFn&& command_at,
+                                  const FrameObserver* on_frame) const {
   rl::Transition t;
   if (s.outcome != kNone) {  // stepping a finished episode changes nothing
     t.terminal = true;
@@ -163,6 +165,7 @@ rl::Transition ShootTask::advance(State& s, CommandFn&& command_at) const {
   for (int k = 0; k < config_.decision_steps && outcome == kNone; ++k) {
     commands.robot[kAgent] = command_at(s);
     const sim::StepEvents ev = sim::step(model_, s.world, commands);
+    if (on_frame) (*on_frame)(s.world, ev);
     bool kicked = false;
     bool pushed = false;
     for (const sim::Event& e : ev) {
@@ -176,7 +179,7 @@ rl::Transition ShootTask::advance(State& s, CommandFn&& command_at) const {
       }
     }
     if (kicked) {
-      outcome = play_out_shot(s);
+      outcome = play_out_shot(s, on_frame);
     } else if (pushed) {
       outcome = kPushed;
     }
@@ -204,14 +207,30 @@ rl::Transition ShootTask::advance(State& s, CommandFn&& command_at) const {
 
 rl::Transition ShootTask::step(State& s, int action) const {
   const sim::RobotCommand cmd = command(action);
-  return advance(s, [&](const State&) { return cmd; });
+  return advance(s, [&](const State&) { return cmd; }, nullptr);
 }
 
+rl::Transition ShootTask::step(State& s, int action, const FrameObserver& on_frame) const {
+  const sim::RobotCommand cmd = command(action);
+  return advance(s, [&](const State&) { return cmd; }, &on_frame);
+}
+
+namespace {
+auto handcoded_command(const sim::Model& model, const skills::ShootParams& params) {
+  return [&model, &params](ShootState& st) {
+    const sim::Observation obs = sim::observe(model, st.world, ShootTask::kAgent);
+    return skills::shoot(model, obs, ShootTask::kAgent, st.target, params);
+  };
+}
+}  // namespace
+
 rl::Transition ShootTask::step_handcoded(State& s, const skills::ShootParams& params) const {
-  return advance(s, [&](State& st) {
-    const sim::Observation obs = sim::observe(model_, st.world, kAgent);
-    return skills::shoot(model_, obs, kAgent, st.target, params);
-  });
+  return advance(s, handcoded_command(model_, params), nullptr);
+}
+
+rl::Transition ShootTask::step_handcoded(State& s, const skills::ShootParams& params,
+                                         const FrameObserver& on_frame) const {
+  return advance(s, handcoded_command(model_, params), &on_frame);
 }
 
 double ShootTask::potential(const State& s) const {

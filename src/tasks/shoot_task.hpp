@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -107,6 +108,10 @@ struct ShootState {
   sim::Vec2 target;             // m, field frame
 };
 
+// Called after every control step (60 Hz) the task simulates, the played-out shot included:
+// for recordings, trajectories and the live viewer.
+using FrameObserver = std::function<void(const sim::State&, const sim::StepEvents&)>;
+
 class ShootTask {
  public:
   using State = ShootState;
@@ -127,6 +132,10 @@ class ShootTask {
   // The hand-coded shooter in place of a learned action: the same decision period, but the
   // skill recomputes its command at every control step (60 Hz), as a team's AI would.
   rl::Transition step_handcoded(State& s, const skills::ShootParams& params = {}) const;
+  // The same, reporting every control step to `on_frame`.
+  rl::Transition step(State& s, int action, const FrameObserver& on_frame) const;
+  rl::Transition step_handcoded(State& s, const skills::ShootParams& params,
+                                const FrameObserver& on_frame) const;
   void features(const State& s, std::span<double> out) const;
 
   // Command of an action for the agent at heading `heading`.
@@ -134,8 +143,8 @@ class ShootTask {
 
  private:
   template <class CommandFn>
-  rl::Transition advance(State& s, CommandFn&& command_at) const;
-  int play_out_shot(State& s) const;
+  rl::Transition advance(State& s, CommandFn&& command_at, const FrameObserver* on_frame) const;
+  int play_out_shot(State& s, const FrameObserver* on_frame) const;
 
  public:
   // The shaping potential Phi(s) (0 when shaping is off).

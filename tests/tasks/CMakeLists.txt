@@ -2,4 +2,5 @@ sslrl_add_test_suite(tasks_tests
   SOURCES
     shoot_task_test.cpp
     evaluation_test.cpp
+    value_map_test.cpp
   LIBS sslrl::tasks)

@@ -125,6 +125,35 @@ TEST(ShootTask, SteppingAFinishedEpisodeChangesNothing) {
   EXPECT_EQ(sim::state_hash(s.world), h);
 }
 
+TEST(ShootTask, FrameObserverSeesEveryControlStepAndChangesNothing) {
+  const ShootTask task(exp1_config());
+  for (int policy = 0; policy < 2; ++policy) {
+    ShootState a = task.reset(11);
+    ShootState b = a;
+    std::vector<std::uint64_t> seen_steps;
+    const FrameObserver observer = [&](const sim::State& w, const sim::StepEvents&) {
+      seen_steps.push_back(w.step);
+    };
+    for (int d = 0; d < 40 && a.outcome == kNone; ++d) {
+      const std::uint64_t before = a.world.step;
+      const std::size_t frames_before = seen_steps.size();
+      if (policy == 0) {
+        task.step(a, 3, observer);
+        task.step(b, 3);
+      } else {
+        task.step_handcoded(a, {}, observer);
+        task.step_handcoded(b);
+      }
+      ASSERT_EQ(seen_steps.size() - frames_before, a.world.step - before);
+      for (std::size_t k = frames_before; k < seen_steps.size(); ++k) {
+        EXPECT_EQ(seen_steps[k], before + (k - frames_before) + 1);
+      }
+      ASSERT_EQ(sim::state_hash(a.world), sim::state_hash(b.world));
+    }
+    EXPECT_FALSE(seen_steps.empty());
+  }
+}
+
 TEST(ShootTask, ShapingTelescopesToMinusTheStartPotential) {
   // Potential-based shaping: along any episode the shaping terms sum to
   // sum_t gamma^t (gamma Phi(s_t+1) - Phi(s_t)) = -Phi(s_0) (Phi(terminal) = 0).
