@@ -1,9 +1,12 @@
 #include "app/experiment.hpp"
 
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <fstream>
 #include <sstream>
+
+#include <fmt/ranges.h>
 
 #include "app/toml_reader.hpp"
 
@@ -18,18 +21,25 @@ constexpr std::string_view kDefaultExperiment =
 
 using Keys = std::span<const std::string_view>;
 
-constexpr std::array<std::string_view, 11> kTop = {"name", "title", "task", "world", "decision",
-                                                    "actions", "start", "reward", "mlp",
-                                                    "learning", "evaluation"};
+constexpr std::array<std::string_view, 15> kTop = {"name", "title", "task", "world", "decision",
+                                                    "actions", "start", "target", "keeper",
+                                                    "receiver", "reward", "mlp", "learning",
+                                                    "evaluation", "variants"};
+constexpr std::array<std::string_view, 4> kTarget = {"mode", "y", "corner_margin", "lead"};
+constexpr std::array<std::string_view, 6> kKeeper = {"kind", "delay_ms", "line_offset",
+                                                     "react_speed", "max_speed", "spot_y"};
+constexpr std::array<std::string_view, 4> kReceiver = {"distance", "bearing_deg", "radius",
+                                                       "max_speed"};
 constexpr std::array<std::string_view, 2> kWorld = {"field", "model"};
 constexpr std::array<std::string_view, 4> kDecision = {"steps", "max_decisions", "d_max",
                                                        "shot_timeout"};
 constexpr std::array<std::string_view, 6> kActions = {"directions_deg", "speeds", "omegas",
                                                       "turn_in_place", "kick_speed",
                                                       "plate_touch_fails"};
-constexpr std::array<std::string_view, 6> kStart = {"ball_x", "ball_y", "agent_distance",
+constexpr std::array<std::string_view, 9> kStart = {"ball_x", "ball_y", "agent_distance",
                                                     "agent_bearing_deg", "agent_heading_deg",
-                                                    "target_y"};
+                                                    "target_y", "ball_speed", "rho",
+                                                    "ball_direction_deg"};
 constexpr std::array<std::string_view, 5> kReward = {"goal", "failure", "step", "shaping_weight",
                                                      "staging_distance"};
 constexpr std::array<std::string_view, 4> kMlp = {"hidden", "c", "output", "seed"};
@@ -102,22 +112,83 @@ Doc section(const TomlReader& r, const toml::table& doc, std::string_view key, K
   return Doc(r, t, std::string(key));
 }
 
+// Overlays `over` on `base`: tables merge key by key, anything else replaces.
+void merge_into(toml::table& base, const toml::table& over) {
+  for (const auto& [key, value] : over) {
+    toml::node* existing = base.get(key.str());
+    if (existing && existing->is_table() && value.is_table()) {
+      merge_into(*existing->as_table(), *value.as_table());
+    } else {
+      base.insert_or_assign(key.str(), value);
+    }
+  }
+}
+
 }  // namespace
 
-ExperimentConfig parse_experiment(std::string_view text, std::string_view source) {
+std::vector<std::string> experiment_variants(std::string_view text, std::string_view source) {
   const toml::table doc = parse_toml(text, source);
   const TomlReader r{std::string(source)};
+  std::vector<std::string> names;
+  if (auto n = doc.get("variants")) {
+    for (const auto& [key, value] : r.table(*n, "variants")) {
+      r.table(value, fmt::format("variants.{}", key.str()));
+      names.emplace_back(key.str());
+    }
+  }
+  return names;
+}
+
+ExperimentConfig parse_experiment(std::string_view text, std::string_view source,
+                                  std::string_view variant) {
+  toml::table doc = parse_toml(text, source);
+  const TomlReader r{std::string(source)};
   r.check_keys(doc, "", kTop);
+  std::string variant_title;
+  if (!variant.empty()) {
+    const std::vector<std::string> names = experiment_variants(text, source);
+    if (std::find(names.begin(), names.end(), variant) == names.end()) {
+      throw InputError(fmt::format("{}: no variant '{}'; it has: {}", source, variant,
+                                   names.empty() ? std::string("none") : fmt::format("{}", fmt::join(names, ", "))));
+    }
+    const toml::table over = *doc["variants"][variant].as_table();
+    toml::table changes = over;
+    if (auto t = changes.get("title")) {
+      variant_title = std::string(r.string(*t, fmt::format("variants.{}.title", variant)));
+      changes.erase("title");
+    }
+    for (const auto& [key, value] : changes) {
+      if (key.str() == "name" || key.str() == "variants" ||
+          std::find(kTop.begin(), kTop.end(), key.str()) == kTop.end()) {
+        r.fail(value, fmt::format("variants.{}.{}", variant, key.str()),
+               "a variant may set title and the sections world, decision, actions, start, target, "
+               "keeper, receiver, reward, mlp, learning, evaluation");
+      }
+    }
+    merge_into(doc, changes);
+  }
+  doc.erase("variants");
   const toml::table empty;
   ExperimentConfig x;
   x.source = std::string(source);
   x.text = std::string(text);
+  x.variant = std::string(variant);
   if (auto n = doc.get("name")) x.name = std::string(r.string(*n, "name"));
   if (auto n = doc.get("title")) x.title = std::string(r.string(*n, "title"));
-  if (auto n = doc.get("task")) {
-    if (r.string(*n, "task") != "shoot") r.fail(*n, "task", "unknown task; allowed: shoot");
-  }
   if (x.name.empty()) x.name = "experiment";
+  if (!variant.empty()) {
+    x.name += "-" + std::string(variant);
+    x.title = variant_title.empty() ? fmt::format("{} ({})", x.title, variant) : variant_title;
+  }
+  bool pass = false;
+  if (auto n = doc.get("task")) {
+    const std::string_view task = r.string(*n, "task");
+    if (task == "pass") {
+      pass = true;
+    } else if (task != "shoot") {
+      r.fail(*n, "task", "unknown task; allowed: shoot, pass");
+    }
+  }
 
   tasks::ShootTaskConfig& t = x.task;
   {
@@ -162,6 +233,47 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
     s.range("agent_heading_deg", t.agent_heading_deg, -180.0, 180.0, "deg");
     const double g = 0.5 * t.model.field.goal_width;
     s.number("target_y", t.target_y, -g, g, "m");
+    s.range("ball_speed", t.ball_speed, 0.0, t.model.kicker.max_kick_speed, "m/s");
+    s.number("rho", t.rho, 0.0, 2.0, "");
+    s.range("ball_direction_deg", t.ball_direction_deg, -180.0, 180.0, "deg");
+  }
+  {
+    const Doc k = section(r, doc, "keeper", kKeeper, empty);
+    if (auto n = k.node("kind")) {
+      const auto kind = skills::parse_keeper_kind(r.string(*n, k.at("kind")));
+      if (!kind) r.fail(*n, k.at("kind"), fmt::format("not a goalkeeper; allowed: {}", skills::kKeeperKindNames));
+      t.keeper.kind = *kind;
+    }
+    k.integer("delay_ms", t.keeper_delay_ms, 0, 116);
+    k.number("line_offset", t.keeper.line_offset, 0.0, 1.0, "m");
+    k.number("react_speed", t.keeper.react_speed, 0.0, 6.5, "m/s");
+    k.number("max_speed", t.keeper.motion.max_speed, 0.01, t.model.robot.max_speed, "m/s");
+    const double g = 0.5 * t.model.field.goal_width;
+    k.range("spot_y", t.keeper_spot_y, -g, g, "m");
+  }
+  {
+    const Doc v = section(r, doc, "receiver", kReceiver, empty);
+    v.range("distance", t.receiver_distance, 0.3, t.model.field.length, "m");
+    v.range("bearing_deg", t.receiver_bearing_deg, -180.0, 180.0, "deg");
+    v.number("radius", t.receive_radius, 0.0, 1.0, "m");
+    v.number("max_speed", t.receive_max_speed, 0.01, 6.5, "m/s");
+  }
+  {
+    const Doc g = section(r, doc, "target", kTarget, empty);
+    t.target_mode = pass ? tasks::TargetMode::receiver : tasks::TargetMode::center;
+    if (auto n = g.node("mode")) {
+      const auto mode = tasks::parse_target_mode(r.string(*n, g.at("mode")));
+      if (!mode) r.fail(*n, g.at("mode"), fmt::format("not a target mode; allowed: {}", tasks::kTargetModeNames));
+      t.target_mode = *mode;
+    }
+    if (pass != (t.target_mode == tasks::TargetMode::receiver)) {
+      throw InputError(fmt::format("{}: task = \"{}\" needs target.mode {}", source, pass ? "pass" : "shoot",
+                                   pass ? "receiver" : "center, open_segment or far_corner"));
+    }
+    const double half = 0.5 * t.model.field.goal_width;
+    g.number("y", t.target_y, -half, half, "m");
+    g.number("corner_margin", t.corner_margin, 0.0, half, "m");
+    g.boolean("lead", t.lead_target);
   }
   {
     const Doc w = section(r, doc, "reward", kReward, empty);
@@ -243,7 +355,7 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
   if (const std::string err = t.validate(); !err.empty()) {
     throw InputError(fmt::format("{}: {}", source, err));
   }
-  x.mlp.inputs = tasks::ShootTask::kNumFeatures;
+  x.mlp.inputs = tasks::ShootTask(x.task).num_features();
   x.mlp.outputs = 1;
   try {
     x.mlp.validate();
@@ -254,12 +366,16 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
   return x;
 }
 
-ExperimentConfig load_experiment_file(const std::string& path) {
+std::string read_experiment_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot read the experiment file (does it exist?)", path));
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_experiment(ss.str(), path);
+  return ss.str();
+}
+
+ExperimentConfig load_experiment_file(const std::string& path, std::string_view variant) {
+  return parse_experiment(read_experiment_text(path), path, variant);
 }
 
 std::string_view default_experiment_text() {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "rl/learner.hpp"
 #include "rl/mlp.hpp"
@@ -16,7 +17,8 @@ namespace sslrl::app {
 struct ExperimentConfig {
   std::string source;              // file path as given, or "<embedded exp1>"
   std::string text;                // the TOML itself, stored in model files
-  std::string name;                // e.g. "exp1_stationary_ball"
+  std::string name;                // e.g. "exp1_stationary_ball", "exp2_moving_ball-rho_095"
+  std::string variant;             // the [variants.NAME] applied, or empty
   std::string title;
   tasks::ShootTaskConfig task;
   rl::MlpShape mlp;                // inputs and outputs set from the task
@@ -26,8 +28,13 @@ struct ExperimentConfig {
 };
 
 // Throws InputError (app/scene.hpp) naming the source, line and key.
-ExperimentConfig parse_experiment(std::string_view text, std::string_view source);
-ExperimentConfig load_experiment_file(const std::string& path);
+// `variant` names a [variants.NAME] table whose sections override the file's (empty: none).
+ExperimentConfig parse_experiment(std::string_view text, std::string_view source,
+                                  std::string_view variant = {});
+ExperimentConfig load_experiment_file(const std::string& path, std::string_view variant = {});
+std::string read_experiment_text(const std::string& path);
+// The names of the file's variants, sorted.
+std::vector<std::string> experiment_variants(std::string_view text, std::string_view source);
 
 // Experiment 1 as shipped in experiments/exp1_stationary_ball.toml, compiled in so the
 // README's main command runs without a file.

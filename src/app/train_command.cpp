@@ -43,7 +43,7 @@ void write_text_atomically(const fs::path& path, std::string_view text) {
 
 rl::ModelInfo model_info(const ExperimentConfig& x, std::int64_t episodes, std::int64_t samples) {
   rl::ModelInfo info;
-  info.feature_names = tasks::ShootTask::feature_names();
+  info.feature_names = tasks::ShootTask(x.task).feature_names();
   info.algorithm = "td_value_iteration";
   info.training_config = x.learner;
   info.episodes = episodes;

@@ -27,7 +27,7 @@ TEST(Experiment, EmbeddedDefaultIsTheShippedFile) {
   EXPECT_EQ(x.task.decision_steps, 15);
   EXPECT_DOUBLE_EQ(x.task.model.field.length, 6.05);
   EXPECT_EQ(x.mlp.hidden, std::vector<int>{40});
-  EXPECT_EQ(x.mlp.inputs, tasks::ShootTask::kNumFeatures);
+  EXPECT_EQ(x.mlp.inputs, tasks::ShootTask::kNumBaseFeatures);
   EXPECT_EQ(x.test_episodes, 500);
   EXPECT_EQ(x.learner.test_seed, 2015u);
   EXPECT_DOUBLE_EQ(x.task.shaping_gamma, x.learner.gamma);

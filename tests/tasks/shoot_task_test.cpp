@@ -28,7 +28,8 @@ ShootTaskConfig exp1_config() {
 TEST(ShootTask, ActionTableIsTheProductOfTheSetsPlusTurns) {
   const ShootTask task(exp1_config());
   EXPECT_EQ(task.num_actions(), 8 * 3 * 5 + 5);
-  EXPECT_EQ(task.num_features(), static_cast<int>(ShootTask::feature_names().size()));
+  EXPECT_EQ(task.num_features(), static_cast<int>(task.feature_names().size()));
+  EXPECT_EQ(task.num_features(), ShootTask::kNumBaseFeatures);
 }
 
 TEST(ShootTask, ResetIsAPureFunctionOfTheSeedAndInsideTheStartRegion) {
