@@ -26,8 +26,9 @@ constexpr std::array<std::string_view, 15> kTop = {"name", "title", "task", "wor
                                                     "receiver", "reward", "mlp", "learning",
                                                     "evaluation", "variants"};
 constexpr std::array<std::string_view, 4> kTarget = {"mode", "y", "corner_margin", "lead"};
-constexpr std::array<std::string_view, 6> kKeeper = {"kind", "delay_ms", "line_offset",
-                                                     "react_speed", "max_speed", "spot_y"};
+constexpr std::array<std::string_view, 7> kKeeper = {"kind", "delay_ms", "line_offset",
+                                                     "react_speed", "max_speed", "max_acceleration",
+                                                     "spot_y"};
 constexpr std::array<std::string_view, 4> kReceiver = {"distance", "bearing_deg", "radius",
                                                        "max_speed"};
 constexpr std::array<std::string_view, 2> kWorld = {"field", "model"};
@@ -248,6 +249,7 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
     k.number("line_offset", t.keeper.line_offset, 0.0, 1.0, "m");
     k.number("react_speed", t.keeper.react_speed, 0.0, 6.5, "m/s");
     k.number("max_speed", t.keeper.motion.max_speed, 0.01, t.model.robot.max_speed, "m/s");
+    k.number("max_acceleration", t.keeper.max_acceleration, 0.0, t.model.robot.max_acceleration, "m/s^2");
     const double g = 0.5 * t.model.field.goal_width;
     k.range("spot_y", t.keeper_spot_y, -g, g, "m");
   }

@@ -27,8 +27,12 @@ constexpr const char* kEvalFile = "eval.json";
 constexpr const char* kConfigFile = "config.toml";
 constexpr const char* kWeightsFile = "weights.md";
 
-ExperimentConfig load_config(const std::string& path) {
-  return path.empty() ? default_experiment() : load_experiment_file(path);
+ExperimentConfig load_config(const std::string& path, const std::string& variant) {
+  if (path.empty()) {
+    if (!variant.empty()) throw InputError("--variant needs an experiment config file");
+    return default_experiment();
+  }
+  return load_experiment_file(path, variant);
 }
 
 int resolve_threads(int threads) {
@@ -48,7 +52,7 @@ rl::ModelInfo model_info(const ExperimentConfig& x, std::int64_t episodes, std::
   info.training_config = x.learner;
   info.episodes = episodes;
   info.samples = samples;
-  info.extra = {{"experiment", x.name}, {"config_toml", x.text}};
+  info.extra = {{"experiment", x.name}, {"variant", x.variant}, {"config_toml", x.text}};
   return info;
 }
 
@@ -190,6 +194,7 @@ CLI::App* add_train_command(CLI::App& app, TrainOptions& o) {
   cmd->add_option("config", o.config,
                   "Experiment config (TOML, see experiments/); default: the embedded Experiment 1")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--variant", o.variant, "A [variants.NAME] of the config (see its file)");
   cmd->add_option("--out", o.out, "Run directory (default: runs/<experiment name>)");
   cmd->add_option("--seed", o.seed, "Run seed (overrides [learning] seed)");
   cmd->add_option("--threads", o.threads, "Rollout threads; 0 = all cores (results do not depend on it)")
@@ -209,6 +214,7 @@ CLI::App* add_eval_command(CLI::App& app, EvalOptions& o) {
   cmd->add_option("config", o.config,
                   "Experiment config (TOML); default: the embedded Experiment 1")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--variant", o.variant, "A [variants.NAME] of the config (see its file)");
   auto* model = cmd->add_option("--model", o.model, "Model file written by 'sslrl train'")
                     ->check(CLI::ExistingFile);
   auto* policy = cmd->add_option("--policy", o.policy, "A baseline instead of a model: handcoded or random")
@@ -229,7 +235,7 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
   if (!o.json.empty()) {
     if (const std::string e = check_output_path(o.json); !e.empty()) throw InputError(fmt::format("--json: {}", e));
   }
-  const ExperimentConfig x = load_config(o.config);
+  const ExperimentConfig x = load_config(o.config, o.variant);
   const tasks::ShootTask task(x.task);
   const int episodes = o.episodes.value_or(x.test_episodes);
   tasks::EvaluationSummary s;
@@ -256,7 +262,7 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
 }
 
 int run_train(const TrainOptions& o, std::ostream& out) {
-  ExperimentConfig x = load_config(o.config);
+  ExperimentConfig x = load_config(o.config, o.variant);
   if (o.seed) x.learner.seed = *o.seed;
   if (o.episodes) x.learner.max_episodes = *o.episodes;
   x.learner.threads = resolve_threads(o.threads);

@@ -16,6 +16,7 @@ namespace sslrl::app {
 
 struct TrainOptions {
   std::string config;          // experiment file; empty: the embedded Experiment 1
+  std::string variant;         // [variants.NAME] of the config; empty: none
   std::string out;             // run directory; empty: runs/<experiment name>
   std::optional<std::uint64_t> seed;
   int threads = 0;             // 0: all cores
@@ -27,6 +28,7 @@ struct TrainOptions {
 
 struct EvalOptions {
   std::string config;
+  std::string variant;
   std::string model;           // model file of a learned skill
   std::string policy;          // "handcoded" or "random" instead of --model
   std::optional<int> episodes; // default: the config's test_episodes

@@ -72,7 +72,16 @@ sim::RobotCommand goalkeeper(const sim::Model& model, const sim::Observation& ob
     }
   }
   // Face the field (toward -x), the way a keeper stands.
-  return go_to_point(model, obs.robots[self], {line_x, y}, kPi, params.motion);
+  const sim::RobotObservation& me = obs.robots[self];
+  sim::RobotCommand cmd = go_to_point(model, me, {line_x, y}, kPi, params.motion);
+  if (params.max_acceleration > 0.0) {
+    // go_to_point plans in the field frame; limit the velocity change per control step.
+    const sim::Vec2 dv = cmd.velocity - me.vel;
+    const double limit = params.max_acceleration * model.timing.dt;
+    const double n = sim::norm(dv);
+    if (n > limit) cmd.velocity = me.vel + dv * (limit / n);
+  }
+  return cmd;
 }
 
 }  // namespace sslrl::skills

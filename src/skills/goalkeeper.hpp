@@ -28,6 +28,9 @@ struct KeeperParams {
   KeeperKind kind = KeeperKind::dynamic;
   double line_offset = 0.12;   // m, keeper line in front of the goal line (robot radius + 3 cm)
   double react_speed = 0.5;    // m/s, competitive: a ball this fast toward the goal is a shot
+  // m/s^2, the keeper's own acceleration limit below the robot's (a keeper that must not
+  // lose its balance); 0: the robot's limit.
+  double max_acceleration = 0.0;
   GoToPointParams motion{.max_speed = 3.5, .braking_fraction = 0.8, .position_tolerance = 0.003,
                          .heading_gain = 6.0};
 };

@@ -107,6 +107,9 @@ std::string ShootTaskConfig::validate() const {
                        keeper_delay_ms, model.timing.dt * 1e3, sim::kMaxDelayFrames);
   }
   if (!(keeper.line_offset >= 0.0 && keeper.line_offset <= 1.0)) return bad("keeper.line_offset", keeper.line_offset, "[0, 1] m");
+  if (!(keeper.max_acceleration >= 0.0 && keeper.max_acceleration <= model.robot.max_acceleration)) {
+    return bad("keeper.max_acceleration", keeper.max_acceleration, fmt::format("[0, {}] m/s^2 (robot.max_acceleration)", model.robot.max_acceleration));
+  }
   if (!(keeper.react_speed >= 0.0 && keeper.react_speed <= 6.5)) return bad("keeper.react_speed", keeper.react_speed, "[0, 6.5] m/s");
   if (!(keeper.motion.max_speed > 0.0 && keeper.motion.max_speed <= model.robot.max_speed)) {
     return bad("keeper.max_speed", keeper.motion.max_speed, fmt::format("(0, {}] m/s (robot.max_speed)", model.robot.max_speed));
