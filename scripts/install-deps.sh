@@ -10,6 +10,7 @@ packages=(
   libcli11-dev           # app: command line
   libspdlog-dev libfmt-dev
   nlohmann-json3-dev     # app: --json outputs
+  gnuplot-nox            # app: the figures of sslrl report
   libgtest-dev libgmock-dev libbenchmark-dev
 )
 

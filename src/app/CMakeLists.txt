@@ -12,6 +12,8 @@ add_library(sslrl_app_lib STATIC
   trajectory_json.cpp
   experiment.cpp
   train_command.cpp
+  report_command.cpp
+  figures.cpp
   version.cpp)
 add_library(sslrl::app ALIAS sslrl_app_lib)
 target_include_directories(sslrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src
@@ -22,6 +24,18 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSLRL_DEFAULT_E
 file(READ ${SSLRL_DEFAULT_EXPERIMENT} SSLRL_DEFAULT_EXPERIMENT_TEXT)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_experiment.inc
   CONTENT "R\"sslrl_toml(@SSLRL_DEFAULT_EXPERIMENT_TEXT@)sslrl_toml\"\n" @ONLY)
+# Every shipped experiment (experiments/*.toml), for `sslrl report` from any directory.
+file(GLOB SSLRL_SHIPPED_EXPERIMENTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/experiments/*.toml)
+list(SORT SSLRL_SHIPPED_EXPERIMENTS)
+set(SSLRL_SHIPPED_TEXT "")
+foreach(file IN LISTS SSLRL_SHIPPED_EXPERIMENTS)
+  get_filename_component(stem ${file} NAME_WE)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${file})
+  file(READ ${file} text)
+  string(APPEND SSLRL_SHIPPED_TEXT "{\"${stem}\", R\"sslrl_toml(${text})sslrl_toml\"},\n")
+endforeach()
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/app/shipped_experiments.inc
+  CONTENT "@SSLRL_SHIPPED_TEXT@" @ONLY)
 target_link_libraries(sslrl_app_lib
   PUBLIC sslrl::sim sslrl::tasks sslrl::rl CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE sslrl::options tomlplusplus::tomlplusplus)

@@ -19,6 +19,10 @@ constexpr std::string_view kDefaultExperiment =
 #include "app/default_experiment.inc"
     ;
 
+constexpr ShippedExperiment kShipped[] = {
+#include "app/shipped_experiments.inc"
+};
+
 using Keys = std::span<const std::string_view>;
 
 constexpr std::array<std::string_view, 15> kTop = {"name", "title", "task", "world", "decision",
@@ -383,6 +387,8 @@ ExperimentConfig load_experiment_file(const std::string& path, std::string_view 
 std::string_view default_experiment_text() {
   return kDefaultExperiment;
 }
+
+std::span<const ShippedExperiment> shipped_experiments() { return kShipped; }
 
 ExperimentConfig default_experiment() {
   return parse_experiment(default_experiment_text(), "<embedded exp1_stationary_ball>");

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -39,6 +40,13 @@ std::vector<std::string> experiment_variants(std::string_view text, std::string_
 // Experiment 1 as shipped in experiments/exp1_stationary_ball.toml, compiled in so the
 // README's main command runs without a file.
 std::string_view default_experiment_text();
+
+// The experiment files shipped in experiments/, compiled in, sorted by file name.
+struct ShippedExperiment {
+  std::string_view stem;  // file name without .toml, e.g. "exp5_competitive_keeper"
+  std::string_view text;
+};
+std::span<const ShippedExperiment> shipped_experiments();
 ExperimentConfig default_experiment();
 
 }  // namespace sslrl::app

@@ -98,7 +98,7 @@ class ProgressBar {
   void evaluation(const rl::EpisodeStats& s, double seconds) {
     if (!enabled_) return;
     if (tty_) fmt::print(stderr, "\n");
-    fmt::print(stderr, "  after {} episodes ({:.1f} s): {}/{} test goals ({:.1f}%)\n",
+    fmt::print(stderr, "  after {} episodes ({:.1f} s): {}/{} test successes ({:.1f}%)\n",
                 s.after_episodes, seconds, s.successes(), s.episodes, 100.0 * s.success_rate());
   }
   void finish() {
@@ -112,7 +112,7 @@ class ProgressBar {
 
 }  // namespace
 
-std::string summary_line(std::string_view policy, const tasks::EvaluationSummary& s) {
+std::string summary_line(std::string_view policy, const tasks::EvaluationSummary& s, bool pass) {
   const tasks::Interval ci = s.ci95();
   std::string failures;
   for (int o = tasks::kGoal + 1; o < tasks::kNumOutcomes; ++o) {
@@ -120,9 +120,9 @@ std::string summary_line(std::string_view policy, const tasks::EvaluationSummary
   }
   if (s.count(rl::kOutcomeTruncated) > 0) failures += fmt::format(" truncated {},", s.count(rl::kOutcomeTruncated));
   if (!failures.empty()) failures.pop_back();
-  return fmt::format("{:<10} {:>4}/{} goals  {:5.1f}%  (95% CI {:.1f}-{:.1f}%)  mean time to goal {}  failures:{}",
-                     policy, s.successes, s.episodes, 100.0 * s.success_rate(), 100.0 * ci.lo,
-                     100.0 * ci.hi,
+  return fmt::format("{:<10} {:>4}/{} {}  {:5.1f}%  (95% CI {:.1f}-{:.1f}%)  mean time to {} {}  failures:{}",
+                     policy, s.successes, s.episodes, pass ? "received" : "goals",  100.0 * s.success_rate(), 100.0 * ci.lo,
+                     100.0 * ci.hi, pass ? "reception" : "goal",
                      s.mean_time_to_goal >= 0 ? fmt::format("{:.2f} s", s.mean_time_to_goal) : "-",
                      failures.empty() ? " none" : failures);
 }
@@ -139,6 +139,7 @@ std::string summary_json(const ExperimentConfig& x, std::string_view policy,
                       {"policy", policy},
                       {"episodes", s.episodes},
                       {"test_seed", x.learner.test_seed},
+                      {"success", x.task.target_mode == tasks::TargetMode::receiver ? "received" : "goal"},
                       {"successes", s.successes},
                       {"success_rate", s.success_rate()},
                       {"ci95", {ci.lo, ci.hi}},
@@ -256,13 +257,17 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
   }
   out << x.title << " (" << x.source << "), " << episodes << " test episodes from seed "
       << x.learner.test_seed << "\n";
-  out << summary_line(name, s) << "\n";
+  out << summary_line(name, s, task.is_pass()) << "\n";
   if (!o.json.empty()) write_text_atomically(o.json, summary_json(x, name, s) + "\n");
   return 0;
 }
 
 int run_train(const TrainOptions& o, std::ostream& out) {
-  ExperimentConfig x = load_config(o.config, o.variant);
+  train_and_evaluate(load_config(o.config, o.variant), o, out);
+  return 0;
+}
+
+TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::ostream& out) {
   if (o.seed) x.learner.seed = *o.seed;
   if (o.episodes) x.learner.max_episodes = *o.episodes;
   x.learner.threads = resolve_threads(o.threads);
@@ -353,21 +358,29 @@ int run_train(const TrainOptions& o, std::ostream& out) {
       << ")\n";
   const tasks::EvaluationSummary learned =
       evaluate_learned(x, task, learner.mlp(), x.test_episodes, x.learner.threads);
-  out << summary_line("learned", learned) << "\n";
+  out << summary_line("learned", learned, task.is_pass()) << "\n";
   nlohmann::json eval = {{"learned", nlohmann::json::parse(summary_json(x, "learned", learned))},
                          {"training", {{"episodes", learner.episodes_done()},
                                        {"samples", learner.samples_collected()},
                                        {"seconds", train_seconds},
                                        {"threads", x.learner.threads}}}};
+  tasks::EvaluationSummary hand_summary;
   if (o.baseline) {
-    const tasks::EvaluationSummary hand = evaluate_handcoded(x, task, x.test_episodes, x.learner.threads);
-    out << summary_line("handcoded", hand) << "\n";
-    eval["handcoded"] = nlohmann::json::parse(summary_json(x, "handcoded", hand));
+    hand_summary = evaluate_handcoded(x, task, x.test_episodes, x.learner.threads);
+    out << summary_line("handcoded", hand_summary, task.is_pass()) << "\n";
+    eval["handcoded"] = nlohmann::json::parse(summary_json(x, "handcoded", hand_summary));
   }
   write_text_atomically(dir / kEvalFile, eval.dump(2) + "\n");
   out << "report: " << (dir / kEvalFile).string() << ", learning curve " << metrics_path.string()
       << ", model " << model_path.string() << "\n";
-  return 0;
+  TrainResult result;
+  result.learned = learned;
+  if (o.baseline) result.handcoded = hand_summary;
+  result.episodes = learner.episodes_done();
+  result.samples = learner.samples_collected();
+  result.seconds = train_seconds;
+  result.mlp = learner.mlp();
+  return result;
 }
 
 }  // namespace sslrl::app

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/experiment.hpp"
+#include "rl/mlp.hpp"
 #include "tasks/evaluation.hpp"
 
 namespace sslrl::app {
@@ -36,6 +37,20 @@ struct EvalOptions {
   int threads = 0;
 };
 
+struct TrainResult {
+  tasks::EvaluationSummary learned;
+  std::optional<tasks::EvaluationSummary> handcoded;  // unless options.baseline is off
+  std::int64_t episodes = 0;
+  std::int64_t samples = 0;
+  double seconds = 0.0;        // training wall time
+  rl::Mlp mlp;                 // the final model
+};
+
+// `sslrl train` on a loaded config: trains, writes the run directory (options.out, or
+// runs/<name>), evaluates the model (and the baseline) and returns the results. The config
+// fields of `options` (config, variant) are not used.
+TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& options, std::ostream& out);
+
 CLI::App* add_train_command(CLI::App& app, TrainOptions& options);
 CLI::App* add_eval_command(CLI::App& app, EvalOptions& options);
 int run_train(const TrainOptions& options, std::ostream& out);
@@ -54,6 +69,7 @@ tasks::EvaluationSummary evaluate_random(const ExperimentConfig& x, const tasks:
 std::string summary_json(const ExperimentConfig& x, std::string_view policy,
                          const tasks::EvaluationSummary& s);
 // One line: "learned: 489/500 goals, 97.8% (95% CI 96.1-98.8%), mean time to goal 2.31 s; ..."
-std::string summary_line(std::string_view policy, const tasks::EvaluationSummary& s);
+std::string summary_line(std::string_view policy, const tasks::EvaluationSummary& s,
+                         bool pass = false);
 
 }  // namespace sslrl::app

@@ -10,10 +10,13 @@ sslrl_add_test_suite(app_tests
     scene_test.cpp
     sim_command_test.cpp
     trajectory_json_test.cpp
+    shipped_experiments_test.cpp
+    report_command_test.cpp
   LIBS sslrl_app_lib)
 # main_test.cpp runs the real binary as a subprocess; scene tests read the shipped example.
 target_compile_definitions(app_tests PRIVATE
   SSLRL_BINARY="$<TARGET_FILE:sslrl>"
   SSLRL_EXAMPLE_SCENE="${PROJECT_SOURCE_DIR}/src/app/scenes/example_shot.toml"
-  SSLRL_EXP1_CONFIG="${PROJECT_SOURCE_DIR}/experiments/exp1_stationary_ball.toml")
+  SSLRL_EXP1_CONFIG="${PROJECT_SOURCE_DIR}/experiments/exp1_stationary_ball.toml"
+  SSLRL_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments")
 add_dependencies(app_tests sslrl)

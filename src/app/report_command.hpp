@@ -1,0 +1,42 @@
+#pragma once
+// `sslrl report`: trains (or reuses) and evaluates every shipped experiment and variant, and
+// writes the results table, figures, weights and one HTML page (docs/experiments.md).
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/experiment.hpp"
+
+namespace sslrl::app {
+
+struct ReportOptions {
+  std::string experiments;               // comma list: exp5, exp5_competitive_keeper, exp5:delay_50ms
+  std::string out = "report";            // report directory
+  std::optional<std::int64_t> episodes;  // training episodes override (a tiny budget for tests)
+  std::optional<int> test_episodes;      // test episodes override
+  int trajectories = 4;                  // episodes drawn in the trajectory figures
+  int threads = 0;
+  bool retrain = false;                  // ignore models already in DIR
+  bool figures = true;
+  bool quiet = false;
+};
+
+// One experiment run of the report: a shipped file and one of its variants (or none).
+struct ReportEntry {
+  std::string stem;
+  std::string variant;
+  std::string_view text;
+};
+
+// The entries named by a comma list (empty: all), in shipped order, each variant separately
+// (a file with variants stands for all of them). Throws InputError for an unknown name.
+std::vector<ReportEntry> select_experiments(const std::string& list);
+
+CLI::App* add_report_command(CLI::App& app, ReportOptions& options);
+int run_report(const ReportOptions& options, std::ostream& out);
+
+}  // namespace sslrl::app
