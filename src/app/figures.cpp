@@ -260,24 +260,25 @@ fs::path plot_success_rates(const fs::path& dir, const std::string& stem, const 
   Figure fig(dir, stem, 900, 460);
   {
     std::ofstream d(fig.data(""));
-    d << "# index label learned lo hi handcoded lo hi (percent)\n";
+    d << "# index label learned lo hi handcoded lo hi untrained (percent)\n";
     for (std::size_t i = 0; i < bars.size(); ++i) {
       const SuccessBar& b = bars[i];
       d << i << ' ' << quoted(b.label) << ' ' << 100 * b.learned << ' ' << 100 * b.learned_lo << ' '
         << 100 * b.learned_hi << ' ' << 100 * b.handcoded << ' ' << 100 * b.handcoded_lo << ' '
-        << 100 * b.handcoded_hi << '\n';
+        << 100 * b.handcoded_hi << ' ' << 100 * b.untrained << '\n';
     }
   }
-  fig.gp << "set title 'Success rate on the 500 test episodes (95% CI)'\n"
-         << "set style fill solid 0.8 border -1\nset boxwidth 0.38\nset ylabel 'success rate (%)'\n"
+  fig.gp << "set title 'Success rate on the test episodes (95% CI)'\n"
+         << "set style fill solid 0.8 border -1\nset boxwidth 0.27\nset ylabel 'success rate (%)'\n"
          << "set yrange [0:105]\nset grid ytics\nset xtics rotate by -35 noenhanced font 'sans,9'\n"
          << fmt::format("set xrange [-0.6:{}]\n", static_cast<double>(bars.size()) - 0.4)
          << "set key bottom left\nset bmargin 9\n";
   const std::string d = quoted(fig.data("").string());
-  fig.gp << "plot " << d << " using ($1-0.2):3 with boxes lc rgb '#1f77b4' title 'learned', "
-         << d << " using ($1-0.2):3:4:5 with yerrorbars lc rgb 'black' pt 0 notitle, "
-         << d << " using ($1+0.2):6:xtic(2) with boxes lc rgb '#d62728' title 'hand-coded', "
-         << d << " using ($1+0.2):6:7:8 with yerrorbars lc rgb 'black' pt 0 notitle\n";
+  fig.gp << "plot " << d << " using ($1-0.28):3 with boxes lc rgb '#1f77b4' title 'learned', "
+         << d << " using ($1-0.28):3:4:5 with yerrorbars lc rgb 'black' pt 0 notitle, "
+         << d << " using 1:6:xtic(2) with boxes lc rgb '#d62728' title 'hand-coded', "
+         << d << " using 1:6:7:8 with yerrorbars lc rgb 'black' pt 0 notitle, "
+         << d << " using ($1+0.28):9 with boxes lc rgb '#a0a0a0' title 'untrained (shaping look-ahead only)'\n";
   return fig.draw();
 }
 

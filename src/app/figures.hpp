@@ -49,6 +49,7 @@ struct SuccessBar {
   std::string label;
   double learned = 0, learned_lo = 0, learned_hi = 0;
   double handcoded = 0, handcoded_lo = 0, handcoded_hi = 0;
+  double untrained = 0;
 };
 
 // Each writes `dir/<stem>.svg` (and its .dat/.gp beside it in dir/src/) and returns the SVG path.

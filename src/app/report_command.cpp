@@ -55,6 +55,9 @@ struct Row {
   bool pass = false;
   tasks::EvaluationSummary learned;
   tasks::EvaluationSummary handcoded;
+  // The initial (untrained) network with the same look-ahead: what the shaping reward alone
+  // achieves, so that learned - untrained is what learning added.
+  tasks::EvaluationSummary untrained;
   std::int64_t episodes = 0;
   std::int64_t samples = 0;
   double train_seconds = 0.0;
@@ -182,7 +185,8 @@ std::string verdict(const Row& r) {
 
 std::string results_csv(const std::vector<Row>& rows) {
   std::string csv = "experiment,title,learned_successes,learned_episodes,learned_rate,learned_ci95_lo,learned_ci95_hi,"
-                    "handcoded_successes,handcoded_episodes,handcoded_rate,handcoded_ci95_lo,handcoded_ci95_hi";
+                    "handcoded_successes,handcoded_episodes,handcoded_rate,handcoded_ci95_lo,handcoded_ci95_hi,"
+                    "untrained_successes,untrained_episodes,untrained_rate,untrained_ci95_lo,untrained_ci95_hi";
   for (const char* who : {"learned", "handcoded"}) {
     for (int o = tasks::kGoal + 1; o < tasks::kNumOutcomes; ++o) csv += fmt::format(",{}_{}", who, tasks::outcome_name(o));
     csv += fmt::format(",{}_truncated", who);
@@ -196,7 +200,7 @@ std::string results_csv(const std::vector<Row>& rows) {
       return o + "\"";
     };
     csv += fmt::format("{},{}", r.id, q(r.title));
-    for (const tasks::EvaluationSummary* s : {&r.learned, &r.handcoded}) {
+    for (const tasks::EvaluationSummary* s : {&r.learned, &r.handcoded, &r.untrained}) {
       const tasks::Interval ci = s->ci95();
       csv += fmt::format(",{},{},{:.4f},{:.4f},{:.4f}", s->successes, s->episodes, s->success_rate(), ci.lo, ci.hi);
     }
@@ -216,12 +220,15 @@ std::string results_md(const std::vector<Row>& rows, double total_seconds, int t
                     "iteration, greedy one-step look-ahead) and the hand-coded skill on the same episodes. "
                     "Success rates with 95% Wilson intervals; \"vs baseline\" says whether the intervals "
                     "separate. Times to success are in seconds of simulated time. Report wall time "
-                    "{:.0f} s on {} threads.\n\n", total_seconds, threads);
-  md += "| experiment | learned | hand-coded | vs baseline | learned failures | hand-coded failures | time to success (learned / hand-coded) | training |\n";
-  md += "|---|---|---|---|---|---|---|---|\n";
+                    "{:.0f} s on {} threads. \"untrained\" is the initial network with the same look-ahead: "
+                    "what the shaping reward alone achieves, so learned minus untrained is what learning "
+                    "added.\n\n", total_seconds, threads);
+  md += "| experiment | learned | hand-coded | vs baseline | untrained | learned failures | hand-coded failures | time to success (learned / hand-coded) | training |\n";
+  md += "|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
-    md += fmt::format("| {} <br>`{}` | {} | {} | {} | {} | {} | {} / {} | {} episodes, {:.0f} s{} |\n", r.title, r.id,
-                      rate_cell(r.learned), rate_cell(r.handcoded), verdict(r), failures_cell(r.learned, r.pass),
+    md += fmt::format("| {} <br>`{}` | {} | {} | {} | {} | {} | {} | {} / {} | {} episodes, {:.0f} s{} |\n", r.title, r.id,
+                      rate_cell(r.learned), rate_cell(r.handcoded), verdict(r), rate_cell(r.untrained),
+                      failures_cell(r.learned, r.pass),
                       failures_cell(r.handcoded, r.pass), time_cell(r.learned.mean_time_to_goal),
                       time_cell(r.handcoded.mean_time_to_goal), r.episodes, r.train_seconds,
                       r.reused ? " (reused)" : "");
@@ -259,18 +266,19 @@ section{margin-top:2em;border-top:2px solid #ddd}
   h += fmt::format("<p>Learned skills (TD value iteration with an MLP) against the hand-coded baselines on the "
                    "same fixed test episodes; 95% Wilson intervals. Report wall time {:.0f} s on {} threads. "
                    "The same table is in <a href=\"results.md\">results.md</a> and "
-                   "<a href=\"results.csv\">results.csv</a>.</p>\n", total_seconds, threads);
+                   "<a href=\"results.csv\">results.csv</a>. <em>untrained</em> is the initial network with the same "
+                   "look-ahead: what the shaping reward alone achieves.</p>\n", total_seconds, threads);
   if (summary_figure) h += "<figure><img src=\"figures/success_rates.svg\" alt=\"success rates\"></figure>\n";
-  h += "<table><tr><th>experiment</th><th>learned</th><th>hand-coded</th><th>vs baseline</th><th>learned failures</th>"
+  h += "<table><tr><th>experiment</th><th>learned</th><th>hand-coded</th><th>vs baseline</th><th>untrained</th><th>learned failures</th>"
        "<th>hand-coded failures</th><th>time to success (s)</th><th>training</th></tr>\n";
   for (const Row& r : rows) {
     const std::string v = verdict(r);
-    h += fmt::format("<tr><td><a href=\"#{0}\">{1}</a></td><td>{2}</td><td>{3}</td><td class=\"{4}\">{4}</td><td>{5}</td>"
+    h += fmt::format("<tr><td><a href=\"#{0}\">{1}</a></td><td>{2}</td><td>{3}</td><td class=\"{4}\">{4}</td><td>{12}</td><td>{5}</td>"
                      "<td>{6}</td><td>{7} / {8}</td><td>{9} episodes, {10:.0f} s{11}</td></tr>\n",
                      r.id, html_escape(r.title), rate_cell(r.learned), rate_cell(r.handcoded), v,
                      failures_cell(r.learned, r.pass), failures_cell(r.handcoded, r.pass),
                      time_cell(r.learned.mean_time_to_goal), time_cell(r.handcoded.mean_time_to_goal), r.episodes,
-                     r.train_seconds, r.reused ? " (reused)" : "");
+                     r.train_seconds, r.reused ? " (reused)" : "", rate_cell(r.untrained));
   }
   h += "</table>\n";
   for (const Row& r : rows) {
@@ -411,6 +419,7 @@ int run_report(const ReportOptions& o, std::ostream& out) {
     row.id = x.name;
     row.title = x.title;
     row.pass = task.is_pass();
+    row.untrained = evaluate_learned(x, task, rl::Mlp(x.mlp, x.mlp_seed), x.test_episodes, threads);
 
     // Weights (Appendix B).
     rl::ModelInfo info;
@@ -456,8 +465,8 @@ int run_report(const ReportOptions& o, std::ostream& out) {
       row.figures.push_back(rel(plot_outcomes(fig_dir, x.name + "_outcomes", x.title + ": outcomes", bars)));
     }
     row.wall_seconds = seconds_since(row_t0);
-    say(fmt::format("{}: learned {}, hand-coded {} ({}; {:.0f} s)", tag, rate_cell(row.learned),
-                    rate_cell(row.handcoded), verdict(row), row.wall_seconds));
+    say(fmt::format("{}: learned {}, hand-coded {} ({}), untrained {}; {:.0f} s", tag, rate_cell(row.learned),
+                    rate_cell(row.handcoded), verdict(row), rate_cell(row.untrained), row.wall_seconds));
     rows.push_back(std::move(row));
   }
 
@@ -465,7 +474,8 @@ int run_report(const ReportOptions& o, std::ostream& out) {
     std::vector<SuccessBar> bars;
     for (const Row& r : rows) {
       const tasks::Interval a = r.learned.ci95(), b = r.handcoded.ci95();
-      bars.push_back({r.id, r.learned.success_rate(), a.lo, a.hi, r.handcoded.success_rate(), b.lo, b.hi});
+      bars.push_back({r.id, r.learned.success_rate(), a.lo, a.hi, r.handcoded.success_rate(), b.lo, b.hi,
+                      r.untrained.success_rate()});
     }
     plot_success_rates(dir / "figures", "success_rates", bars);
   }
