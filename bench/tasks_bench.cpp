@@ -58,9 +58,26 @@ rl::Mlp exp1_mlp(const ShootTask& task) {
                  7);
 }
 
-// Every non-terminal state of kSeeds hand-coded episodes of Experiment 1 (15-step decisions).
-std::vector<ShootState> decision_states() {
-  const ShootTask task(exp1_config(15));
+// Experiment 7's world (experiments/exp7_moving_competitive_keeper.toml): a rolling ball and
+// the more competitive keeper at 50 ms, which decides from its own observation at every
+// control step of every clone.
+ShootTaskConfig exp7_config() {
+  ShootTaskConfig c = exp1_config(15);
+  c.max_decisions = 40;
+  c.d_max = 3.0;
+  c.ball_speed = {1.0, 2.0};
+  c.rho = 0.75;
+  c.lead_target = true;
+  c.keeper.kind = skills::KeeperKind::competitive;
+  c.keeper.max_acceleration = 2.0;
+  c.keeper_delay_ms = 50;
+  c.target_mode = TargetMode::far_corner;
+  return c;
+}
+
+// Every non-terminal state of kSeeds hand-coded episodes of the task.
+std::vector<ShootState> decision_states(const ShootTaskConfig& config) {
+  const ShootTask task(config);
   std::vector<ShootState> states;
   for (std::uint64_t seed = 1; seed <= kSeeds; ++seed) {
     ShootState s = task.reset(seed);
@@ -73,10 +90,11 @@ std::vector<ShootState> decision_states() {
   return states;
 }
 
-void run_decide(benchmark::State& bs, int decision_steps) {
-  const ShootTask task(exp1_config(decision_steps));
+void run_decide(benchmark::State& bs, const ShootTaskConfig& config, const ShootTaskConfig& states_from) {
+  const ShootTask task(config);
+  const int decision_steps = config.decision_steps;
   const rl::Mlp mlp = exp1_mlp(task);
-  const std::vector<ShootState> states = decision_states();
+  const std::vector<ShootState> states = decision_states(states_from);
   rl::Lookahead<ShootTask> look(task);
   rl::Rng rng(1);
   const int na = task.num_actions();
@@ -107,11 +125,14 @@ void run_decide(benchmark::State& bs, int decision_steps) {
 }
 
 // Experiment 1 as trained: each action held for 15 control steps (0.25 s).
-void BM_Decide_Exp1(benchmark::State& bs) { run_decide(bs, 15); }
+void BM_Decide_Exp1(benchmark::State& bs) { run_decide(bs, exp1_config(15), exp1_config(15)); }
 // The same with one control step per action: clone + 1 step + features + one MLP row per
 // action (plus the play-out when a clone kicks). Comparable with "50,000 decisions/s at
 // |A| around 100", which assumed one control step per action.
-void BM_Decide_Exp1_OneStepActions(benchmark::State& bs) { run_decide(bs, 1); }
+void BM_Decide_Exp1_OneStepActions(benchmark::State& bs) { run_decide(bs, exp1_config(1), exp1_config(15)); }
+// Experiment 7: two robots, a rolling ball and a keeper that observes and plans every step;
+// compare with BM_Decide_Exp1 in the same run.
+void BM_Decide_Exp7_MovingBallCompetitiveKeeper(benchmark::State& bs) { run_decide(bs, exp7_config(), exp7_config()); }
 
 void BM_ShootTask_Reset(benchmark::State& bs) {
   const ShootTask task(exp1_config(15));
@@ -128,6 +149,7 @@ void BM_ShootTask_Reset(benchmark::State& bs) {
 
 BENCHMARK(BM_Decide_Exp1);
 BENCHMARK(BM_Decide_Exp1_OneStepActions);
+BENCHMARK(BM_Decide_Exp7_MovingBallCompetitiveKeeper);
 BENCHMARK(BM_ShootTask_Reset);
 
 }  // namespace

@@ -3,4 +3,5 @@ sslrl_add_test_suite(tasks_tests
     shoot_task_test.cpp
     evaluation_test.cpp
     value_map_test.cpp
+    shoot_task_opponents_test.cpp
   LIBS sslrl::tasks)
