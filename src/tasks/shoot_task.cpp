@@ -213,16 +213,36 @@ ShootState ShootTask::reset(std::uint64_t seed) const {
   s.world.robots[kAgent].heading = sim::wrap_angle(heading);
   Vec2 ball_vel{};
   if (moving_ball()) {
-    const double speed = c.rho * rng.uniform(c.ball_speed.lo, c.ball_speed.hi);
+    // The ball must stay in play if nobody touches it: its rolling path ends at least
+    // kInPlayMargin inside the field lines (so not in the goal either). Directions are drawn
+    // until one does; if none of 100 does, the last is kept at the highest speed that does.
+    constexpr double kInPlayMargin = 0.3;  // m
+    const Vec2 lo_play{-goal_x + kInPlayMargin, -0.5 * model_.field.width + kInPlayMargin};
+    const Vec2 hi_play{goal_x - kInPlayMargin, 0.5 * model_.field.width - kInPlayMargin};
+    auto stays_in_play = [&](Vec2 dir, double speed) {
+      const sim::BallState b{ball, dir * speed, speed};
+      const Vec2 stop = ball + dir * sim::ball_stopping_distance(model_.ball, b);
+      return stop.x > lo_play.x && stop.x < hi_play.x && stop.y > lo_play.y && stop.y < hi_play.y;
+    };
+    double speed = c.rho * rng.uniform(c.ball_speed.lo, c.ball_speed.hi);
     const double psi = std::atan2(u.y, u.x);
-    for (int attempt = 0; attempt < 100; ++attempt) {
+    Vec2 dir_u;
+    bool ok = false;
+    for (int attempt = 0; attempt < 100 && !ok; ++attempt) {
       double dir = rng.uniform(c.ball_direction_deg.lo, c.ball_direction_deg.hi) * kDegToRad;
       if (rng.below(2) == 1) dir = -dir;
-      ball_vel = sim::unit_from_angle(psi + dir) * speed;
-      sim::BallState b{ball, ball_vel, speed};
-      const double reach = sim::ball_stopping_distance(model_.ball, b);
-      if ((ball + ball_vel / speed * reach).x < goal_x - 0.3) break;  // it does not roll into the goal
+      dir_u = sim::unit_from_angle(psi + dir);
+      ok = stays_in_play(dir_u, speed);
     }
+    if (!ok) {  // bisect the speed: stays_in_play is monotonic in it along a fixed direction
+      double lo_s = 0.0, hi_s = speed;
+      for (int i = 0; i < 40; ++i) {
+        const double mid = 0.5 * (lo_s + hi_s);
+        (stays_in_play(dir_u, mid) ? lo_s : hi_s) = mid;
+      }
+      speed = lo_s;
+    }
+    ball_vel = dir_u * speed;
   }
   sim::place_ball(model_, s.world, ball, ball_vel);
   update_target(s);

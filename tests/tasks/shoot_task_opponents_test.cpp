@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "sim/step.hpp"
 #include "tasks/shoot_task.hpp"
 
 namespace sslrl::tasks {
@@ -106,11 +107,17 @@ TEST(ShootTaskOpponents, MovingBallRollsAcrossTheLineAtRhoTimesTheStartSpeed) {
   c.rho = 0.75;
   c.ball_direction_deg = {30.0, 150.0};
   const ShootTask task(c);
+  int slowed = 0;
   for (std::uint64_t seed = 1; seed <= 50; ++seed) {
     const ShootState s = task.reset(seed);
     const double speed = sim::norm(s.world.ball.vel);
-    EXPECT_GE(speed, 0.75 - 1e-12);
     EXPECT_LE(speed, 1.5 + 1e-12);
+    if (speed < 0.75 - 1e-12) ++slowed;  // no direction kept it in play at the drawn speed
+    // Left alone, the ball stops inside the field, 0.3 m clear of the lines.
+    const sim::BallState b = s.world.ball;
+    const sim::Vec2 stop = b.pos + b.vel / speed * sim::ball_stopping_distance(task.model().ball, b);
+    EXPECT_LT(std::abs(stop.x), 0.5 * task.model().field.length - 0.3 + 1e-9);
+    EXPECT_LT(std::abs(stop.y), 0.5 * task.model().field.width - 0.3 + 1e-9);
     EXPECT_DOUBLE_EQ(s.world.ball.roll_speed, speed);  // rolling, not sliding
     const sim::Vec2 line = s.base_target - s.world.ball.pos;
     const double angle = std::abs(sim::wrap_angle(std::atan2(s.world.ball.vel.y, s.world.ball.vel.x) -
@@ -118,6 +125,7 @@ TEST(ShootTaskOpponents, MovingBallRollsAcrossTheLineAtRhoTimesTheStartSpeed) {
     EXPECT_GE(angle, 30.0 * kPi / 180.0 - 1e-9);
     EXPECT_LE(angle, 150.0 * kPi / 180.0 + 1e-9);
   }
+  EXPECT_LT(slowed, 5);
 }
 
 TEST(ShootTaskOpponents, LeadShiftsTheAimAgainstTheBallsSidewaysMotion) {
