@@ -141,6 +141,14 @@ std::vector<std::string> experiment_variants(std::string_view text, std::string_
       names.emplace_back(key.str());
     }
   }
+  // In the order the file lists them (a TOML table has no order of its own): by where each
+  // "[variants.NAME]" header first appears; names defined otherwise keep their sorted place last.
+  auto position = [&](const std::string& name) {
+    const std::size_t p = text.find("[variants." + name + "]");
+    return p == std::string_view::npos ? text.size() : p;
+  };
+  std::stable_sort(names.begin(), names.end(),
+                   [&](const std::string& a, const std::string& b) { return position(a) < position(b); });
   return names;
 }
 

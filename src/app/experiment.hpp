@@ -34,7 +34,7 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
                                   std::string_view variant = {});
 ExperimentConfig load_experiment_file(const std::string& path, std::string_view variant = {});
 std::string read_experiment_text(const std::string& path);
-// The names of the file's variants, sorted.
+// The names of the file's variants, in the order of their [variants.NAME] headers.
 std::vector<std::string> experiment_variants(std::string_view text, std::string_view source);
 
 // Experiment 1 as shipped in experiments/exp1_stationary_ball.toml, compiled in so the

@@ -68,6 +68,14 @@ TEST(ShippedExperiments, VariantsChangeOnlyWhatTheyList) {
   EXPECT_DOUBLE_EQ(pen.task.agent_heading_deg.lo, base.task.agent_heading_deg.lo);  // kept from the file
 }
 
+TEST(ShippedExperiments, VariantsComeInTheOrderOfTheFile) {
+  const auto entries = select_experiments("exp6");
+  ASSERT_EQ(entries.size(), 3u);
+  EXPECT_EQ(entries[0].variant, "original");
+  EXPECT_EQ(entries[1].variant, "bigger_force");
+  EXPECT_EQ(entries[2].variant, "lowered_target");
+}
+
 TEST(ShippedExperiments, UnknownVariantOrExperimentIsRefusedWithTheChoices) {
   const auto entries = select_experiments("exp2");
   ASSERT_EQ(entries.size(), 2u);  // rho 0.75 and 0.95
