@@ -62,7 +62,7 @@ struct Figure {
       : svg(dir / (name + ".svg")), src(dir / "src"), stem(name) {
     fs::create_directories(src);
     gp << "set terminal svg size " << width << "," << height
-       << " dynamic background rgb 'white' font 'sans,12'\n";
+       << " fixed background rgb 'white' font 'sans,12'\n";
     gp << "set output " << quoted(svg.string()) << "\n";
   }
   fs::path data(const std::string& suffix) const { return src / (stem + suffix + ".dat"); }
@@ -272,7 +272,7 @@ fs::path plot_success_rates(const fs::path& dir, const std::string& stem, const 
          << "set style fill solid 0.8 border -1\nset boxwidth 0.27\nset ylabel 'success rate (%)'\n"
          << "set yrange [0:105]\nset grid ytics\nset xtics rotate by -35 noenhanced font 'sans,9'\n"
          << fmt::format("set xrange [-0.6:{}]\n", static_cast<double>(bars.size()) - 0.4)
-         << "set key bottom left\nset bmargin 9\n";
+         << "set key outside top center horizontal\nset bmargin 9\n";
   const std::string d = quoted(fig.data("").string());
   fig.gp << "plot " << d << " using ($1-0.28):3 with boxes lc rgb '#1f77b4' title 'learned', "
          << d << " using ($1-0.28):3:4:5 with yerrorbars lc rgb 'black' pt 0 notitle, "
