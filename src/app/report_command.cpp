@@ -3,6 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -351,6 +355,9 @@ CLI::App* add_report_command(CLI::App& app, ReportOptions& o) {
   cmd->add_option("--trajectories", o.trajectories, "Test episodes drawn in each trajectory figure")
       ->check(CLI::Range(0, 12));
   cmd->add_option("--threads", o.threads, "Threads; 0 = all cores")->check(CLI::Range(0, 256));
+  cmd->add_option("--jobs", o.jobs,
+                  "Experiments trained at once, sharing the threads; 0 = one per thread (results do not depend on it)")
+      ->check(CLI::Range(0, 64));
   cmd->add_flag("--retrain", o.retrain, "Train afresh even where DIR has a finished model of the same config");
   cmd->add_flag("!--no-figures", o.figures, "Skip the figures (no gnuplot needed)");
   cmd->add_flag("--quiet", o.quiet, "No progress output");
@@ -373,13 +380,21 @@ int run_report(const ReportOptions& o, std::ostream& out) {
   fs::create_directories(dir / "weights");
   const int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const auto t0 = Clock::now();
+  // Experiments run `jobs` at a time, each on threads / jobs threads: results do not depend
+  // on the thread count, and back-propagation (single-threaded) of one experiment overlaps
+  // with the rollouts of another.
+  const int jobs = std::clamp(o.jobs > 0 ? o.jobs : threads, 1, std::max(1, static_cast<int>(entries.size())));
+  const int threads_per_job = std::max(1, threads / jobs);
+  std::mutex say_mutex;
   auto say = [&](const std::string& line) {
-    if (!o.quiet) out << line << "\n" << std::flush;
+    if (o.quiet) return;
+    const std::lock_guard lock(say_mutex);
+    out << line << "\n" << std::flush;
   };
-  say(fmt::format("sslrl report: {} experiment runs into {}", entries.size(), dir.string()));
+  say(fmt::format("sslrl report: {} experiment runs into {}, {} at a time", entries.size(), dir.string(), jobs));
 
-  std::vector<Row> rows;
-  for (std::size_t k = 0; k < entries.size(); ++k) {
+  std::vector<Row> rows(entries.size());
+  auto run_entry = [&](std::size_t k) {
     const ReportEntry& e = entries[k];
     const auto row_t0 = Clock::now();
     ExperimentConfig x = parse_experiment(e.text, fmt::format("experiments/{}.toml", e.stem), e.variant);
@@ -388,7 +403,7 @@ int run_report(const ReportOptions& o, std::ostream& out) {
       x.test_episodes = *o.test_episodes;
       x.learner.test_episodes = std::min(x.learner.test_episodes, *o.test_episodes);
     }
-    x.learner.threads = threads;
+    x.learner.threads = threads_per_job;
     const tasks::ShootTask task(x.task);
     const fs::path run_dir = dir / "runs" / x.name;
     const std::string tag = fmt::format("[{}/{}] {}", k + 1, entries.size(), x.name);
@@ -404,8 +419,8 @@ int run_report(const ReportOptions& o, std::ostream& out) {
                       x.learner.max_episodes, task.num_actions(), task.num_features()));
       TrainOptions to;
       to.out = run_dir.string();
-      to.threads = threads;
-      to.quiet = o.quiet;
+      to.threads = threads_per_job;
+      to.quiet = o.quiet || jobs > 1;  // progress bars of parallel runs would interleave
       std::ostringstream log;
       TrainResult r = train_and_evaluate(x, to, log);
       write_text(run_dir / "train.log", log.str());
@@ -419,7 +434,7 @@ int run_report(const ReportOptions& o, std::ostream& out) {
     row.id = x.name;
     row.title = x.title;
     row.pass = task.is_pass();
-    row.untrained = evaluate_learned(x, task, rl::Mlp(x.mlp, x.mlp_seed), x.test_episodes, threads);
+    row.untrained = evaluate_learned(x, task, rl::Mlp(x.mlp, x.mlp_seed), x.test_episodes, threads_per_job);
 
     // Weights (Appendix B).
     rl::ModelInfo info;
@@ -467,7 +482,26 @@ int run_report(const ReportOptions& o, std::ostream& out) {
     row.wall_seconds = seconds_since(row_t0);
     say(fmt::format("{}: learned {}, hand-coded {} ({}), untrained {}; {:.0f} s", tag, rate_cell(row.learned),
                     rate_cell(row.handcoded), verdict(row), rate_cell(row.untrained), row.wall_seconds));
-    rows.push_back(std::move(row));
+    rows[k] = std::move(row);
+  };
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(jobs));
+  std::atomic<bool> failed{false};
+  auto worker = [&](int w) {
+    try {
+      for (std::size_t k; !failed && (k = next++) < entries.size();) run_entry(k);
+    } catch (...) {
+      errors[static_cast<std::size_t>(w)] = std::current_exception();
+      failed = true;
+    }
+  };
+  {
+    std::vector<std::jthread> workers;
+    for (int w = 1; w < jobs; ++w) workers.emplace_back(worker, w);
+    worker(0);
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
   }
 
   if (o.figures && !rows.empty()) {

@@ -20,6 +20,7 @@ struct ReportOptions {
   std::optional<int> test_episodes;      // test episodes override
   int trajectories = 4;                  // episodes drawn in the trajectory figures
   int threads = 0;
+  int jobs = 0;                          // experiments at once; 0: one per thread
   bool retrain = false;                  // ignore models already in DIR
   bool figures = true;
   bool quiet = false;

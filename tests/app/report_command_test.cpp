@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fmt/format.h>
+
 #include <sstream>
 
 #include "app/figures.hpp"
@@ -79,6 +81,41 @@ TEST(Report, AChangedBudgetRetrainsInsteadOfReusing) {
   EXPECT_EQ(b.str().find("reusing"), std::string::npos);
   EXPECT_NE(b.str().find("training 30 episodes"), std::string::npos);
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "figures" / "success_rates.svg"));
+}
+
+// The results table without its wall-time column.
+std::string rates_only(const std::string& csv) {
+  std::string out;
+  std::stringstream ss(csv);
+  for (std::string line; std::getline(ss, line);) {
+    // Drop "training_seconds", the third field from the end.
+    const auto last = line.rfind(',');
+    const auto reused = line.rfind(',', last - 1);
+    const auto seconds = line.rfind(',', reused - 1);
+    out += line.substr(0, seconds) + line.substr(reused) + "\n";
+  }
+  return out;
+}
+
+TEST(Report, ResultsAreTheSameWhateverTheNumberOfJobs) {
+  testing::ScratchDir dir;
+  ReportOptions o;
+  o.experiments = "exp1,exp4,exp9";
+  o.episodes = 30;
+  o.test_episodes = 10;
+  o.figures = false;
+  o.threads = 2;
+  std::string tables[2];
+  for (int jobs : {1, 2}) {
+    o.jobs = jobs;
+    o.out = dir.file(fmt::format("report{}", jobs));
+    std::ostringstream log;
+    ASSERT_EQ(run_report(o, log), 0);
+    EXPECT_NE(log.str().find(fmt::format("{} at a time", jobs)), std::string::npos) << log.str();
+    tables[jobs - 1] = rates_only(testing::read_file(o.out + "/results.csv"));
+  }
+  EXPECT_EQ(tables[0], tables[1]);
+  EXPECT_NE(tables[0].find("exp9_pass_moving,"), std::string::npos);
 }
 
 TEST(Report, UnknownExperimentIsRefusedBeforeAnyWork) {
