@@ -37,6 +37,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(Threads REQUIRED)
+# cpp-httplib as Debian ships it: a compiled library plus a header, found through pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 # Layers, bottom up (docs/architecture.md): arrows point down only.
 add_subdirectory(src/common)
@@ -44,6 +47,8 @@ add_subdirectory(src/sim)
 add_subdirectory(src/rl)
 add_subdirectory(src/skills)
 add_subdirectory(src/tasks)
+add_subdirectory(src/io)
+add_subdirectory(src/web)
 add_subdirectory(bench)
 add_subdirectory(src/app)
 

@@ -10,6 +10,7 @@
 
 #include "app/bench_command.hpp"
 #include "app/scene.hpp"
+#include "app/serve_command.hpp"
 #include "app/sim_command.hpp"
 #include "app/train_command.hpp"
 #include "app/version.hpp"
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
   EvalOptions eval_options;
   CLI::App* train = add_train_command(app, train_options);
   CLI::App* eval = add_eval_command(app, eval_options);
+  ServeOptions serve_options;
+  CLI::App* serve = add_serve_command(app, serve_options);
 
   try {
     app.parse(argc, argv);
@@ -74,6 +77,7 @@ int main(int argc, char** argv) {
     if (bench->parsed()) return run_bench(bench_options, std::cout);
     if (train->parsed()) return run_train(train_options, std::cout);
     if (eval->parsed()) return run_eval(eval_options, std::cout);
+    if (serve->parsed()) return run_serve(serve_options, std::cout);
   } catch (const InputError& e) {
     fmt::print(stderr, "sslrl: error: {}\n", e.what());
     return kExitBadInput;

@@ -11,6 +11,7 @@
 #include <ostream>
 
 #include "app/atomic_file.hpp"
+#include "app/record_episodes.hpp"
 #include "app/scene.hpp"
 #include "rl/model_file.hpp"
 #include "rl/td_value_iteration.hpp"
@@ -218,6 +219,9 @@ CLI::App* add_eval_command(CLI::App& app, EvalOptions& o) {
   cmd->add_option("--episodes", o.episodes, "Test episodes (default: the config's test_episodes)")
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--json", o.json, "Write the result as JSON to this file");
+  cmd->add_option("--record", o.record,
+                  "Also write each test episode (60 Hz frames, events, outcome) to DIR/episode_NNNN.json "
+                  "and DIR/index.json, for 'sslrl serve --records DIR'");
   cmd->add_option("--threads", o.threads, "Threads; 0 = all cores")->check(CLI::Range(0, 256));
   return cmd;
 }
@@ -229,11 +233,13 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
   if (!o.json.empty()) {
     if (const std::string e = check_output_path(o.json); !e.empty()) throw InputError(fmt::format("--json: {}", e));
   }
+  if (!o.record.empty()) prepare_record_dir(o.record);
   const ExperimentConfig x = load_config(o.config);
   const tasks::ShootTask task(x.task);
   const int episodes = o.episodes.value_or(x.test_episodes);
   tasks::EvaluationSummary s;
   std::string name;
+  std::shared_ptr<const rl::Mlp> learned_mlp;  // for --record
   if (!o.model.empty()) {
     rl::LoadedModel m;
     try {
@@ -243,6 +249,7 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
     }
     s = evaluate_learned(x, task, m.mlp, episodes, o.threads);
     name = "learned";
+    learned_mlp = std::make_shared<const rl::Mlp>(std::move(m.mlp));
   } else {
     s = o.policy == "handcoded" ? evaluate_handcoded(x, task, episodes, o.threads)
                                 : evaluate_random(x, task, episodes, o.threads);
@@ -252,6 +259,13 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
       << x.learner.test_seed << "\n";
   out << summary_line(name, s) << "\n";
   if (!o.json.empty()) write_text_atomically(o.json, summary_json(x, name, s) + "\n");
+  if (!o.record.empty()) {
+    web::EpisodePolicy policy = learned_mlp ? web::EpisodePolicy::learned(learned_mlp, x.learner.gamma)
+                                : o.policy == "handcoded" ? web::EpisodePolicy::handcoded()
+                                                          : web::EpisodePolicy::random();
+    const RecordSummary r = record_episodes(x, task, std::move(policy), name, episodes, o.record);
+    out << "recorded " << r.episodes << " episodes (" << r.goals << " goals): " << r.index.string() << "\n";
+  }
   return 0;
 }
 

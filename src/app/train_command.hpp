@@ -31,6 +31,7 @@ struct EvalOptions {
   std::string policy;          // "handcoded" or "random" instead of --model
   std::optional<int> episodes; // default: the config's test_episodes
   std::string json;            // write the result here
+  std::string record;          // write every test episode as a recording here (viewer replay)
   int threads = 0;
 };
 
