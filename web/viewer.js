@@ -305,6 +305,7 @@ async function setupLive() {
   for (const x of live.catalog.experiments) $('experiment').add(new Option(`${x.name}`, x.name));
   for (const p of live.catalog.policies) $('policy').add(new Option(p, p));
   live.view = new FieldView($('live-canvas'), live.catalog.experiments[0].field);
+  window.sslrlField = live.view;  // for tests: field <-> canvas coordinates
   showStatus(live.catalog.status);
   live.dirty = true;
   $('play').onclick = () => control({ action: live.status && live.status.playing ? 'pause' : 'play' });
