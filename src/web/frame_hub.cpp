@@ -57,6 +57,7 @@ std::shared_ptr<FrameHub::Client> FrameHub::subscribe() {
   std::lock_guard lock(mutex_);
   if (closed_ || clients_.size() >= max_clients_) return nullptr;
   auto c = std::make_shared<Client>(queue_capacity_);
+  if (last_) c->push(last_);
   clients_.push_back(c);
   return c;
 }
@@ -65,7 +66,10 @@ void FrameHub::unsubscribe(const std::shared_ptr<Client>& client) {
   if (!client) return;
   {
     std::lock_guard lock(mutex_);
-    clients_.erase(std::remove(clients_.begin(), clients_.end(), client), clients_.end());
+    const auto it = std::find(clients_.begin(), clients_.end(), client);
+    if (it == clients_.end()) return;
+    clients_.erase(it);
+    dropped_by_gone_clients_ += client->dropped();
   }
   client->close();
 }
@@ -74,6 +78,7 @@ void FrameHub::publish(std::string message) {
   const Message m = std::make_shared<const std::string>(std::move(message));
   std::lock_guard lock(mutex_);
   ++published_;
+  last_ = m;
   for (const auto& c : clients_) c->push(m);
 }
 
@@ -90,6 +95,13 @@ void FrameHub::close() {
 std::size_t FrameHub::clients() const {
   std::lock_guard lock(mutex_);
   return clients_.size();
+}
+
+std::uint64_t FrameHub::dropped() const {
+  std::lock_guard lock(mutex_);
+  std::uint64_t n = dropped_by_gone_clients_;
+  for (const auto& c : clients_) n += c->dropped();
+  return n;
 }
 
 std::uint64_t FrameHub::published() const {

@@ -48,7 +48,8 @@ class FrameHub {
       : queue_capacity_(queue_capacity), max_clients_(max_clients) {}
   ~FrameHub() { close(); }
 
-  // A new client, or null when max_clients are connected or the hub is closed.
+  // A new client, or null when max_clients are connected or the hub is closed. Its queue
+  // starts with the last published message, so a new viewer sees the field at once.
   std::shared_ptr<Client> subscribe();
   void unsubscribe(const std::shared_ptr<Client>& client);
   // Queues `message` for every client; returns at once whatever the clients do.
@@ -58,6 +59,7 @@ class FrameHub {
 
   std::size_t clients() const;
   std::uint64_t published() const;
+  std::uint64_t dropped() const;  // messages dropped by full queues, over all clients so far
   std::size_t max_clients() const { return max_clients_; }
 
  private:
@@ -66,6 +68,8 @@ class FrameHub {
   std::size_t queue_capacity_;
   std::size_t max_clients_;
   std::uint64_t published_ = 0;
+  std::uint64_t dropped_by_gone_clients_ = 0;
+  Message last_;
   bool closed_ = false;
 };
 

@@ -336,7 +336,8 @@ json LiveSession::status() const {
           {"outcome", outcome_},
           {"frames_simulated", frames_simulated_.load()},
           {"clients", hub_.clients()},
-          {"frames_published", hub_.published()}};
+          {"frames_published", hub_.published()},
+          {"frames_dropped", hub_.dropped()}};
 }
 
 json LiveSession::catalog() const {

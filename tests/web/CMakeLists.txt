@@ -1,0 +1,17 @@
+sslrl_add_test_suite(web_tests
+  SOURCES frame_hub_test.cpp live_session_test.cpp server_test.cpp
+  LIBS sslrl::web sslrl::rl PkgConfig::HTTPLIB)
+
+# The browser test: Debian's chromium driven headless by playwright-core (npm, from the
+# committed package-lock.json; the script runs `npm ci` itself when node_modules is missing).
+find_program(SSLRL_NODE node)
+if(SSLRL_NODE AND EXISTS /usr/bin/chromium)
+  add_test(NAME web.browser_viewer
+    COMMAND ${SSLRL_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.mjs $<TARGET_FILE:sslrl>
+            ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
+  set_tests_properties(web.browser_viewer PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+else()
+  # Missing tools must not pass silently: the test is there and fails, saying why.
+  add_test(NAME web.browser_viewer
+    COMMAND sh -c "echo 'web.browser_viewer needs node and /usr/bin/chromium: run scripts/install-deps.sh'; exit 1")
+endif()
