@@ -250,5 +250,38 @@ TEST(MainTrain, BadExperimentFileExitsTwoAndCreatesNoRun) {
   EXPECT_FALSE(std::filesystem::exists(run_dir));
 }
 
+TEST(MainServe, BadInputExitsTwoWithOneLine) {
+  testing::ScratchDir dir;
+  const std::string file = dir.file("plain.txt");
+  testing::write_file(file, "x");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"serve", "--port", "70000"}, {"serve", "--port", "http"},
+        {"serve", "--run", dir.file("missing")}, {"serve", "--records", file},
+        {"serve", "--model", file}, {"serve", "--host", "256.1.1.1", "--port", "0"}}) {
+    const Result r = run(dir, args);
+    EXPECT_EQ(r.exit_code, 2) << args[1] << " " << args[2] << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    EXPECT_EQ(r.out, "") << r.out;
+  }
+}
+
+TEST(MainServe, EvalRecordWritesOneFilePerEpisodeAndAnIndex) {
+  testing::ScratchDir dir;
+  const std::string rec = dir.file("rec");
+  const Result r = run(dir, {"eval", "--policy", "handcoded", "--episodes", "4", "--threads", "1", "--record", rec});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("recorded 4 episodes"), std::string::npos) << r.out;
+  const auto index = nlohmann::json::parse(testing::read_file(rec + "/index.json"));
+  ASSERT_EQ(index["episodes"].size(), 4u);
+  for (const auto& e : index["episodes"]) {
+    EXPECT_TRUE(std::filesystem::exists(rec + "/" + e["file"].get<std::string>()));
+  }
+  const std::string not_a_dir = dir.file("file.txt");
+  testing::write_file(not_a_dir, "x");
+  const Result bad = run(dir, {"eval", "--policy", "handcoded", "--record", not_a_dir + "/sub"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--record"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace sslrl::app
