@@ -11,6 +11,8 @@ packages=(
   libspdlog-dev libfmt-dev
   nlohmann-json3-dev     # app: --json outputs
   libgtest-dev libgmock-dev libbenchmark-dev
+  libcpp-httplib-dev     # web: the viewer's HTTP server (sslrl serve)
+  chromium               # tests: the browser test drives it headless
 )
 
 missing=()
@@ -19,6 +21,11 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
+
+# The browser test runs on node and installs playwright-core with npm. A machine may have
+# node from elsewhere (with its own npm): only what is missing as a command is installed.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
 
 if [ ${#missing[@]} -eq 0 ]; then
   exit 0

@@ -110,7 +110,7 @@ bool LiveSession::advance_one_locked(std::vector<sim::Event>& events) {
     if (state_.outcome != tasks::kNone) {
       outcome_ = std::string(tasks::outcome_name(state_.outcome));
       episode_over_ = true;
-      hold_left_ = kHoldFrames;
+      hold_left_ = speed_ > 0 ? kHoldFrames / speed_ : 0;
     } else if (state_.decisions > task_->config().max_decisions) {
       outcome_ = "truncated";  // as the evaluation counts a runaway episode
       episode_over_ = true;
@@ -130,7 +130,7 @@ bool LiveSession::advance_one_locked(std::vector<sim::Event>& events) {
     if (buffer_.empty() && state_.outcome != tasks::kNone) {
       outcome_ = std::string(tasks::outcome_name(state_.outcome));
       episode_over_ = true;
-      hold_left_ = kHoldFrames;
+      hold_left_ = speed_ > 0 ? kHoldFrames / speed_ : 0;
     }
     return true;
   }
@@ -167,7 +167,9 @@ void LiveSession::tick() {
     if (run_ != run_before) break;  // show a new episode's first frame on its own
     if (speed_ == 0 && std::chrono::steady_clock::now() > deadline) break;
   }
-  if (advanced) publish_locked(events);
+  // While playing, every tick publishes, so clients get a steady 60 Hz (the end of an
+  // episode is shown again during the hold); paused, only a step does.
+  if (advanced || playing_) publish_locked(events);
 }
 
 namespace {

@@ -3,7 +3,7 @@
 // shared by every connected browser. A thread ticks at 60 Hz; each tick advances the
 // simulation by `speed` control steps (x1, x4, or as many as fit in a few milliseconds for
 // "max") and publishes one frame to the FrameHub, so clients get 60 frames per second at
-// any speed. Controls (play, pause, step, reset, speed, experiment, policy, placing the ball
+// any speed (the last frame of an episode repeats while it is held on screen). Controls (play, pause, step, reset, speed, experiment, policy, placing the ball
 // or a robot) come from the HTTP threads and are applied under the session's mutex.
 //
 // The task steps in decisions (a held action, or a played-out shot): the session simulates
@@ -43,7 +43,8 @@ nlohmann::json field_to_json(const sim::Model& model);
 
 class LiveSession {
  public:
-  static constexpr int kHoldFrames = 60;   // ticks the end of an episode stays on screen
+  static constexpr int kHoldFrames = 60;   // ticks the end of an episode stays on screen at x1
+                                           // (x4: a quarter; max: none)
   static constexpr int kLiveEpisodes = 500;  // live episodes cycle through this many test seeds
 
   // Throws std::invalid_argument without experiments.

@@ -53,7 +53,13 @@ TEST(LiveSession, TheHandcodedShooterScoresAndTheFrameSaysSo) {
   EXPECT_EQ(live.status()["outcome"], "goal");
   // The last frame stays on screen for the hold, then the next episode starts by itself.
   for (int tick = 0; tick < LiveSession::kHoldFrames; ++tick) live.tick();
-  EXPECT_TRUE(drain(*c).empty());
+  const auto held = drain(*c);
+  ASSERT_EQ(held.size(), static_cast<std::size_t>(LiveSession::kHoldFrames)) << "60 Hz while held";
+  for (const json& f : held) {
+    EXPECT_EQ(f["ep"], ep);
+    EXPECT_EQ(f["outcome"], "goal");
+    EXPECT_FALSE(f.contains("e")) << "the events were shown once";
+  }
   live.tick();
   const auto frames = drain(*c);
   ASSERT_EQ(frames.size(), 1u);
