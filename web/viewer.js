@@ -6,7 +6,8 @@
 const $ = (id) => document.getElementById(id);
 
 // State a test (or a curious user in the console) can read.
-const viewer = { live: { frames: 0, last: null, events: [] }, replay: { index: 0, ended: false, recording: null } };
+const viewer = { live: { frames: 0, last: null, events: [] }, replay: { index: 0, ended: false, recording: null },
+  training: { metricsRows: 0, valueMapCells: 0 } };
 window.sslrl = viewer;
 
 async function api(path, options) {
@@ -52,6 +53,11 @@ class FieldView {
   }
 
   drawField() {
+    this.drawCarpet();
+    this.drawLines();
+  }
+
+  drawCarpet() {
     const { ctx, field: f } = this;
     ctx.fillStyle = '#0d0f12';
     ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
@@ -59,6 +65,11 @@ class FieldView {
     ctx.fillStyle = '#1f6b34';
     ctx.fillRect(this.px(f.wall_min[0]), this.py(f.wall_max[1]),
       (f.wall_max[0] - f.wall_min[0]) * this.scale, (f.wall_max[1] - f.wall_min[1]) * this.scale);
+  }
+
+  // Field lines, defense areas, goals and walls.
+  drawLines() {
+    const { ctx, field: f } = this;
     ctx.strokeStyle = '#ffffff';
     ctx.lineWidth = Math.max(1.5, f.line_thickness * this.scale);
     const hl = f.length / 2, hw = f.width / 2;
@@ -515,7 +526,8 @@ async function drawValueMap() {
     $('training-error').textContent = '';
     const vm = await api('/api/run/value_map?' + q);
     const view = new FieldView($('vmap'), live.catalog.run_field || live.catalog.experiments[0].field);
-    view.drawField();
+    view.drawCarpet();
+    viewer.training.valueMapCells = vm.values.filter((v) => v != null).length;
     const ctx = view.ctx, span = (vm.max - vm.min) || 1;
     const cw = (vm.x_max - vm.x_min) / vm.nx, ch = (vm.y_max - vm.y_min) / vm.ny;
     ctx.globalAlpha = 0.85;
@@ -529,6 +541,7 @@ async function drawValueMap() {
       }
     }
     ctx.globalAlpha = 1;
+    view.drawLines();
     if (vm.vary === 'ball') view.drawRobot(0, 0, num('vm-x'), num('vm-y'), num('vm-h') * Math.PI / 180);
     else view.drawBall(num('vm-bx'), num('vm-by'));
     $('vm-scale').textContent = `V(s) from ${vm.min == null ? '-' : vm.min.toFixed(3)} (dark) to ${vm.max == null ? '-' : vm.max.toFixed(3)} (bright), ` +
@@ -543,7 +556,9 @@ async function refreshTraining() {
     const run = await api('/api/run');
     $('run-info').textContent = `run ${run.dir} (${run.experiment})` +
       (run.model ? `: model after ${run.model.episodes} episodes, ${run.model.samples} samples, MLP ${run.model.mlp}` : `: ${run.model_error}`);
-    drawCurve(await api('/api/run/metrics'));
+    const metrics = await api('/api/run/metrics');
+    viewer.training.metricsRows = metrics.rows.length;
+    drawCurve(metrics);
     try { showEval(await api('/api/run/eval')); } catch (e) { $('eval').textContent = ''; }
     $('training-error').textContent = '';
   } catch (e) {

@@ -150,7 +150,9 @@ void ViewerServer::Impl::routes() {
   server.set_payload_max_length(options.max_body);
   const int threads = options.http_threads;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  // An idle kept-alive connection holds a worker thread: let it go after 2 s.
   server.set_keep_alive_max_count(100);
+  server.set_keep_alive_timeout(2);
 
   // Nothing outside what this server was given: a ".." anywhere in the path (raw or
   // decoded) is refused before routing.

@@ -34,7 +34,8 @@ struct ServerOptions {
   std::optional<RunSource> run;
   std::optional<std::filesystem::path> records;  // from sslrl eval --record DIR
   std::size_t max_body = 4096;     // bytes of a request body
-  int http_threads = 48;           // worker threads: each live stream holds one
+  int http_threads = 80;           // worker threads: each live stream and each kept-alive
+                                   // connection holds one
 };
 
 class ViewerServer {

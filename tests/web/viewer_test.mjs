@@ -6,7 +6,7 @@
 //
 // usage: node viewer_test.mjs SSLRL_BINARY OUT_DIR
 import { spawn, execFileSync } from 'node:child_process';
-import { existsSync, mkdtempSync, mkdirSync, rmSync, statSync } from 'node:fs';
+import { existsSync, mkdtempSync, mkdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -65,7 +65,17 @@ try {
   // A recording to replay: three hand-coded test episodes.
   const records = join(work, 'records');
   execFileSync(sslrl, ['eval', '--policy', 'handcoded', '--episodes', '3', '--threads', '1', '--record', records]);
-  const url = await startServer(['--records', records]);
+  // A run directory for the dashboard: a short real training with evaluations every 100
+  // episodes (Experiment 1's config, smaller numbers).
+  const config = join(work, 'exp1_short.toml');
+  const text = readFileSync(join(here, '..', '..', 'experiments', 'exp1_stationary_ball.toml'), 'utf8')
+    .replace(/^test_episodes = \d+/m, 'test_episodes = 40')
+    .replace(/^during_training = \d+/m, 'during_training = 40')
+    .replace(/^every = \d+/m, 'every = 100');
+  writeFileSync(config, text);
+  const run = join(work, 'run');
+  execFileSync(sslrl, ['train', config, '--episodes', '300', '--threads', '1', '--quiet', '--no-baseline', '--out', run]);
+  const url = await startServer(['--records', records, '--run', run]);
   console.log(`server at ${url}`);
 
   // A fresh profile each run (playwright passes it to chromium as --user-data-dir).
@@ -185,8 +195,21 @@ try {
   const size = statSync(shot).size;
   check('screenshot saved and not blank', size > 20_000 && variance > 100, `${size} bytes, canvas variance ${variance.toFixed(0)}`);
 
+  // The dashboard: the learning curve has the run's evaluations, the heat map its cells.
   await page.click('#tab-training');
-  await page.waitForTimeout(200);
+  const dash = await page.waitForFunction(() => window.sslrl.training.metricsRows >= 3 && window.sslrl.training.valueMapCells > 1000,
+    null, { timeout: 10_000 }).then(() => true, () => false);
+  check('dashboard shows the learning curve and the V(s) map', dash,
+    JSON.stringify(await page.evaluate(() => window.sslrl.training)));
+  const heat = await page.evaluate(() => {
+    const c = document.getElementById('vmap');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    const colours = new Set();
+    for (let i = 0; i < d.length; i += 16) colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+    return colours.size;
+  });
+  check('the heat map has many shades', heat > 50, `${heat} colours`);
+  await page.screenshot({ path: join(outDir, 'viewer-training.png') });
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
   check('no request leaves the viewer', foreign.length === 0, foreign.join(' '));
 } catch (e) {
