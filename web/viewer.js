@@ -554,7 +554,7 @@ async function drawValueMap() {
 async function refreshTraining() {
   try {
     const run = await api('/api/run');
-    $('run-info').textContent = `run ${run.dir} (${run.experiment})` +
+    $('run-info').textContent = `run directory ${run.dir}, experiment ${run.experiment}` +
       (run.model ? `: model after ${run.model.episodes} episodes, ${run.model.samples} samples, MLP ${run.model.mlp}` : `: ${run.model_error}`);
     const metrics = await api('/api/run/metrics');
     viewer.training.metricsRows = metrics.rows.length;

@@ -95,6 +95,10 @@ int run_serve(const ServeOptions& o, std::ostream& out) {
 
   // SIGINT and SIGTERM are taken by sigwait below, in this thread only: block them before
   // any thread starts so every thread inherits the mask.
+  // A client that vanishes mid-write must not kill the server: cpp-httplib sends without
+  // MSG_NOSIGNAL, so a write to a closed socket would raise SIGPIPE. Ignored, the write just
+  // fails and that client's stream ends.
+  signal(SIGPIPE, SIG_IGN);
   sigset_t stop_signals;
   sigemptyset(&stop_signals);
   sigaddset(&stop_signals, SIGINT);

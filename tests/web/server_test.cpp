@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -59,6 +60,7 @@ class ScratchDir {
 class ServerTest : public ::testing::Test {
  protected:
   void start(ServerOptions options = {}) {
+    ::signal(SIGPIPE, SIG_IGN);  // as sslrl serve does: a vanished client is a failed write
     options.port = 0;
     server_ = std::make_unique<ViewerServer>(std::move(options), live_, hub_);
     port_ = server_->bind();
@@ -237,6 +239,30 @@ TEST_F(ServerTest, AStalledClientDoesNotStallTheSimulator) {
   ticker.join();
   EXPECT_GE(std::count(got.begin(), got.end(), '\n'), 10) << got;
   ::close(fd);
+}
+
+TEST_F(ServerTest, AVanishedClientIsDroppedAndTheServerGoesOn) {
+  start();
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port_));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  const std::string request = "GET /api/live/stream HTTP/1.1\r\nHost: x\r\n\r\n";
+  ASSERT_EQ(::send(fd, request.data(), request.size(), 0), static_cast<ssize_t>(request.size()));
+  for (int i = 0; i < 500 && hub_.clients() == 0; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_EQ(hub_.clients(), 1u);
+  ::close(fd);
+  // The next writes to it fail; its stream ends and it leaves the hub.
+  for (int i = 0; i < 500 && hub_.clients() != 0; ++i) {
+    live_.tick();
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(hub_.clients(), 0u);
+  auto r = client_->Get("/api/live/status");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
 }
 
 TEST_F(ServerTest, DashboardFollowsTheRunDirectory) {

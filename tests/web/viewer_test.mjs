@@ -212,6 +212,16 @@ try {
   await page.screenshot({ path: join(outDir, 'viewer-training.png') });
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
   check('no request leaves the viewer', foreign.length === 0, foreign.join(' '));
+  // Every page is gone now: the server must still answer (vanished clients are dropped,
+  // not fatal), then stop cleanly on SIGTERM.
+  await browser.close();
+  browser = null;
+  await new Promise((r) => setTimeout(r, 1500));
+  const alive = server.exitCode === null && (await fetch(url + 'api/live/status').then((r) => r.ok, () => false));
+  check('the server outlives its clients', alive);
+  server.kill('SIGTERM');
+  const code = await new Promise((r) => { const t = setTimeout(() => r('timeout'), 5000); server.once('exit', (c) => { clearTimeout(t); r(c); }); });
+  check('the server stops cleanly on SIGTERM', code === 0, `exit ${code}`);
 } catch (e) {
   check('test ran to its end', false, e.stack || String(e));
 } finally {
