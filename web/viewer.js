@@ -326,6 +326,8 @@ async function setupLive() {
   $('experiment').onchange = () => control({ experiment: $('experiment').value });
   $('policy').onchange = () => control({ policy: $('policy').value });
   setupDragging($('live-canvas'));
+  // The simulation is shared: follow what other pages change (play, speed, policy).
+  setInterval(() => { api('/api/live/status').then(showStatus, () => {}); }, 2000);
   connectLive();
   requestAnimationFrame(drawLive);
 }
