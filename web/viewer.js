@@ -394,6 +394,7 @@ async function loadRecording(file) {
     $('replay-error').textContent = '';
     const rec = await api('/api/records/' + encodeURIComponent(file));
     replay.rec = rec;
+    replay.view.setField(fieldOf(rec.experiment));  // the recording's experiment, if served
     viewer.replay.recording = file;
     replay.playing = false;
     $('replay-play').textContent = 'Play';
