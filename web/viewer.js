@@ -492,6 +492,21 @@ function drawCurve(metrics) {
   for (const r of rows) { ctx.beginPath(); ctx.arc(X(r[ie]), Y(r[ir]), 2.5, 0, 2 * Math.PI); ctx.fill(); }
 }
 
+function showHistory(metrics) {
+  const t = $('history');
+  t.textContent = '';
+  const skip = new Set(['samples', 'seconds', 'ci95_lo', 'ci95_hi', 'test_episodes']);
+  const cols = metrics.columns.map((c, i) => [c, i]).filter(([c]) => !skip.has(c));
+  const head = t.insertRow();
+  for (const [c] of cols) { const th = document.createElement('th'); th.textContent = c.replace('_', ' '); head.append(th); }
+  for (const r of metrics.rows.slice(-12).reverse()) {
+    const row = t.insertRow();
+    for (const [c, i] of cols) {
+      row.insertCell().textContent = c === 'success_rate' ? `${(100 * r[i]).toFixed(1)}%` : c === 'loss' ? r[i].toPrecision(3) : String(r[i]);
+    }
+  }
+}
+
 function showEval(ev) {
   const t = $('eval');
   t.textContent = '';
@@ -562,6 +577,7 @@ async function refreshTraining() {
     const metrics = await api('/api/run/metrics');
     viewer.training.metricsRows = metrics.rows.length;
     drawCurve(metrics);
+    showHistory(metrics);
     try { showEval(await api('/api/run/eval')); } catch (e) { $('eval').textContent = ''; }
     $('training-error').textContent = '';
   } catch (e) {

@@ -210,6 +210,18 @@ try {
   });
   check('the heat map has many shades', heat > 50, `${heat} colours`);
   await page.screenshot({ path: join(outDir, 'viewer-training.png') });
+
+  // The run's model plays live as the "learned" policy.
+  await page.click('#tab-live');
+  await page.selectOption('#policy', 'learned');
+  await page.click('#play');  // it was paused above
+  const learned = await page.waitForFunction(() => window.sslrl.live.frames > 0 &&
+    document.getElementById('policy').value === 'learned' && document.getElementById('play').textContent === 'Pause',
+  null, { timeout: 5_000 }).then(() => true, () => false);
+  const l0 = await page.evaluate(() => window.sslrl.live.last);
+  await page.waitForTimeout(500);
+  const l1 = await page.evaluate(() => window.sslrl.live.last);
+  check('the learned policy plays live', learned && (l0.s !== l1.s || l0.ep !== l1.ep), JSON.stringify([l0.s, l1.s]));
   check('no console errors', consoleErrors.length === 0, consoleErrors.join(' | '));
   check('no request leaves the viewer', foreign.length === 0, foreign.join(' '));
   // Every page is gone now: the server must still answer (vanished clients are dropped,
