@@ -38,7 +38,9 @@ class ScratchDir {
  public:
   ScratchDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path_ = fs::path(::testing::TempDir()) / (std::string("sslrl_web_") + info->name());
+    // The process id keeps two checkouts testing at once on one machine apart.
+    path_ = fs::path(::testing::TempDir()) /
+            (std::string("sslrl_web_") + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
