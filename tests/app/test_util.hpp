@@ -2,6 +2,7 @@
 // Helpers shared by the app tests: a scratch directory per test and file I/O.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -15,8 +16,10 @@ class ScratchDir {
  public:
   ScratchDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    // The process id keeps two checkouts testing at once on one machine apart.
     path_ = std::filesystem::path(::testing::TempDir()) /
-            (std::string("sslrl_app_") + info->test_suite_name() + "_" + info->name());
+            (std::string("sslrl_app_") + info->test_suite_name() + "_" + info->name() + "_" +
+             std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }

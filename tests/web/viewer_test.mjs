@@ -118,8 +118,11 @@ try {
   const first = await page.evaluate(() => ({ n: window.sslrl.live.frames, f: window.sslrl.live.last }));
   await page.waitForTimeout(600);
   const second = await page.evaluate(() => ({ n: window.sslrl.live.frames, f: window.sslrl.live.last }));
-  const moved = JSON.stringify(first.f.r) !== JSON.stringify(second.f.r) || first.f.ep !== second.f.ep;
   check('live frames arrive', second.n - first.n >= 15, `${second.n - first.n} frames in 0.6 s`);
+  // The end of an episode is held on screen for 1 s (the same frame repeats), so a later
+  // read is waited for, up to 5 s.
+  const moved = await page.waitForFunction((r) => JSON.stringify(window.sslrl.live.last.r) !== r,
+    JSON.stringify(first.f.r), { timeout: 5_000 }).then(() => true, () => false);
   check('positions change between two reads', moved);
 
   // Pause, reset (the episode's start), then play: the episode ends with a goal shown.
