@@ -11,6 +11,7 @@
 #include "app/bench_command.hpp"
 #include "app/report_command.hpp"
 #include "app/scene.hpp"
+#include "app/serve_command.hpp"
 #include "app/sim_command.hpp"
 #include "app/train_command.hpp"
 #include "app/version.hpp"
@@ -57,6 +58,8 @@ int main(int argc, char** argv) {
   CLI::App* eval = add_eval_command(app, eval_options);
   ReportOptions report_options;
   CLI::App* report = add_report_command(app, report_options);
+  ServeOptions serve_options;
+  CLI::App* serve = add_serve_command(app, serve_options);
 
   try {
     app.parse(argc, argv);
@@ -78,6 +81,7 @@ int main(int argc, char** argv) {
     if (train->parsed()) return run_train(train_options, std::cout);
     if (eval->parsed()) return run_eval(eval_options, std::cout);
     if (report->parsed()) return run_report(report_options, std::cout);
+    if (serve->parsed()) return run_serve(serve_options, std::cout);
   } catch (const InputError& e) {
     fmt::print(stderr, "sslrl: error: {}\n", e.what());
     return kExitBadInput;
