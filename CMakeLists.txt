@@ -44,6 +44,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/rl)
 add_subdirectory(src/skills)
 add_subdirectory(src/tasks)
+add_subdirectory(src/net)
 add_subdirectory(bench)
 add_subdirectory(src/app)
 

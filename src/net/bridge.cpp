@@ -1,0 +1,154 @@
+#include "net/bridge.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace sslrl::net {
+
+namespace {
+constexpr double kGoalHeight = 0.16;  // m, rules: goal walls 0.16 m high
+
+bool finite(sim::Vec2 v) { return std::isfinite(v.x) && std::isfinite(v.y); }
+}  // namespace
+
+FieldGeometry geometry_of(const sim::Model& m) {
+  FieldGeometry g;
+  g.field_length = m.field.length;
+  g.field_width = m.field.width;
+  g.goal_width = m.field.goal_width;
+  g.goal_depth = m.field.goal_depth;
+  g.boundary_width = m.field.boundary_width;
+  g.penalty_area_depth = m.field.defense_area_depth;
+  g.penalty_area_width = m.field.defense_area_width;
+  g.center_circle_radius = m.field.center_circle_radius;
+  g.line_thickness = m.field.line_thickness;
+  g.goal_center_to_penalty_mark = m.field.penalty_mark_distance;
+  g.goal_height = kGoalHeight;
+  g.ball_radius = m.ball.radius;
+  g.max_robot_radius = m.robot.radius;
+  // Our ball: slides at sliding_deceleration until its speed is slide_to_roll_ratio of the
+  // kick speed, then rolls: the two-phase model of the geometry message, signs negative.
+  g.ball_model = TwoPhaseBallModel{-m.ball.sliding_deceleration, -m.ball.rolling_deceleration,
+                                   m.ball.slide_to_roll_ratio};
+  return g;
+}
+
+sim::FieldParams field_from_geometry(const FieldGeometry& g, sim::FieldParams f) {
+  f.length = g.field_length;
+  f.width = g.field_width;
+  f.goal_width = g.goal_width;
+  f.goal_depth = g.goal_depth;
+  f.boundary_width = g.boundary_width;
+  f.goal_boundary_width = g.boundary_width;
+  if (g.penalty_area_depth > 0) f.defense_area_depth = g.penalty_area_depth;
+  if (g.penalty_area_width > 0) f.defense_area_width = g.penalty_area_width;
+  if (g.center_circle_radius > 0) f.center_circle_radius = g.center_circle_radius;
+  if (g.line_thickness > 0) f.line_thickness = g.line_thickness;
+  if (g.goal_center_to_penalty_mark > 0) f.penalty_mark_distance = g.goal_center_to_penalty_mark;
+  return f;
+}
+
+DetectionFrame detect(const sim::Model& model, sim::State& state, std::uint32_t frame_number,
+                      double t_capture, double t_sent) {
+  const sim::Observation obs = sim::observe(model, state, -1);
+  DetectionFrame f;
+  f.frame_number = frame_number;
+  f.t_capture = t_capture;
+  f.t_sent = t_sent;
+  f.camera_id = 0;
+  f.balls.push_back({obs.ball_pos, 0.0, 1.0});
+  for (int i = 0; i < state.num_robots; ++i) {
+    const sim::RobotState& r = state.robots[static_cast<std::size_t>(i)];
+    const sim::RobotObservation& o = obs.robots[static_cast<std::size_t>(i)];
+    f.robots.push_back({r.team, r.id, o.pos, sim::wrap_angle(o.heading), 1.0, 0.15});
+  }
+  return f;
+}
+
+sim::RobotCommand to_sim(const WireRobotCommand& w, std::vector<SimulatorError>* errors) {
+  auto error = [&](const char* code, Capability cap, std::string message) {
+    if (errors) errors->push_back({code, cap, std::move(message)});
+  };
+  sim::RobotCommand c;
+  const bool ok = finite(w.velocity) && std::isfinite(w.angular);
+  switch (w.move) {
+    case MoveKind::none: break;
+    case MoveKind::wheel:
+      error(error_code::kWheelVelocity, Capability::wheel_velocity,
+            fmt::format("robot {}: wheel velocities are not supported; send local_velocity or global_velocity", w.id));
+      break;
+    case MoveKind::local:
+    case MoveKind::global:
+      if (!ok) {
+        error(error_code::kInvalidValue, Capability::none, fmt::format("robot {}: velocity is not finite", w.id));
+        break;
+      }
+      c.frame = w.move == MoveKind::local ? sim::VelocityFrame::robot : sim::VelocityFrame::field;
+      c.velocity = w.velocity;
+      c.omega = w.angular;
+      break;
+  }
+  if (w.kick_speed && *w.kick_speed > 0.0) {
+    if (!std::isfinite(*w.kick_speed)) {
+      error(error_code::kInvalidValue, Capability::none, fmt::format("robot {}: kick_speed is not finite", w.id));
+    } else if (w.kick_angle && *w.kick_angle != 0.0) {
+      error(error_code::kChipKick, Capability::none,
+            fmt::format("robot {}: chip kicks (kick_angle {} deg) are not supported; the kicker stays off", w.id, *w.kick_angle));
+    } else {
+      c.kick = sim::KickMode::auto_kick;
+      c.kick_speed = *w.kick_speed;
+    }
+  }
+  if (w.dribbler_speed && *w.dribbler_speed != 0.0) {
+    error(error_code::kDribbler, Capability::none, fmt::format("robot {}: the dribbler is not simulated", w.id));
+  }
+  return c;
+}
+
+WireRobotCommand to_wire(int id, const sim::RobotCommand& c, double default_kick_speed) {
+  WireRobotCommand w;
+  w.id = id;
+  w.move = c.frame == sim::VelocityFrame::robot ? MoveKind::local : MoveKind::global;
+  w.velocity = c.velocity;
+  w.angular = c.omega;
+  if (c.kick != sim::KickMode::none) w.kick_speed = c.kick_speed > 0.0 ? c.kick_speed : default_kick_speed;
+  return w;
+}
+
+sim::RobotCommand to_sim(const GrsimRobotCommand& g, std::vector<SimulatorError>* errors) {
+  auto error = [&](const char* code, Capability cap, std::string message) {
+    if (errors) errors->push_back({code, cap, std::move(message)});
+  };
+  sim::RobotCommand c;
+  c.frame = sim::VelocityFrame::robot;
+  if (g.wheels_speed) {
+    error(error_code::kWheelVelocity, Capability::wheel_velocity, fmt::format("robot {}: wheel speeds are not supported", g.id));
+  } else if (std::isfinite(g.vel_tangent) && std::isfinite(g.vel_normal) && std::isfinite(g.vel_angular)) {
+    c.velocity = {g.vel_tangent, g.vel_normal};
+    c.omega = g.vel_angular;
+  } else {
+    error(error_code::kInvalidValue, Capability::none, fmt::format("robot {}: velocity is not finite", g.id));
+  }
+  if (g.kick_speed_z > 0.0) {
+    error(error_code::kChipKick, Capability::none, fmt::format("robot {}: chip kicks are not supported", g.id));
+  } else if (g.kick_speed_x > 0.0 && std::isfinite(g.kick_speed_x)) {
+    c.kick = sim::KickMode::auto_kick;
+    c.kick_speed = g.kick_speed_x;
+  }
+  if (g.spinner) error(error_code::kDribbler, Capability::none, fmt::format("robot {}: the dribbler is not simulated", g.id));
+  return c;
+}
+
+GrsimRobotCommand to_grsim(int id, const sim::RobotCommand& c, double heading, double default_kick_speed) {
+  GrsimRobotCommand g;
+  g.id = id;
+  const sim::Vec2 v = c.frame == sim::VelocityFrame::robot ? c.velocity : sim::rotate(c.velocity, -heading);
+  g.vel_tangent = v.x;
+  g.vel_normal = v.y;
+  g.vel_angular = c.omega;
+  if (c.kick != sim::KickMode::none) g.kick_speed_x = c.kick_speed > 0.0 ? c.kick_speed : default_kick_speed;
+  return g;
+}
+
+}  // namespace sslrl::net

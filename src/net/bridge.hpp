@@ -1,0 +1,56 @@
+#pragma once
+// Between the simulator (sim/) and the wire types: what our vision system sees of a State,
+// the geometry of a Model, and robot commands in both directions. Units as in sim/; the wire
+// types carry the same units (net/convert.hpp does the mm and degrees).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "net/wire_types.hpp"
+#include "sim/commands.hpp"
+#include "sim/model.hpp"
+#include "sim/observe.hpp"
+#include "sim/state.hpp"
+
+namespace sslrl::net {
+
+FieldGeometry geometry_of(const sim::Model& model);
+// Field parameters from received geometry (what the wire does not carry keeps `base`).
+sim::FieldParams field_from_geometry(const FieldGeometry& g, sim::FieldParams base);
+
+// One camera frame of the whole field: the ball and every robot as the model's vision sees
+// them (sim::observe: noise from state.rng, the ball `latency_frames` late).
+DetectionFrame detect(const sim::Model& model, sim::State& state, std::uint32_t frame_number,
+                      double t_capture, double t_sent);
+
+// A simulation-protocol command as a simulator command. Unsupported parts (wheel velocities,
+// chip kicks, the dribbler) are left out and reported in `errors`.
+sim::RobotCommand to_sim(const WireRobotCommand& w, std::vector<SimulatorError>* errors);
+// The other way: robot-frame velocities become local_velocity, field-frame global_velocity; an
+// armed or firing kicker becomes kick_speed (the kicker's default when the command has none).
+WireRobotCommand to_wire(int id, const sim::RobotCommand& c, double default_kick_speed);
+
+// grSim: velocities are in the robot frame; kickspeedx > 0 arms the kicker.
+sim::RobotCommand to_sim(const GrsimRobotCommand& g, std::vector<SimulatorError>* errors);
+// `heading` (rad) turns a field-frame command into grSim's robot frame.
+GrsimRobotCommand to_grsim(int id, const sim::RobotCommand& c, double heading, double default_kick_speed);
+
+// Error codes sslrl sends in SimulatorError.code (docs/interop.md lists them).
+namespace error_code {
+inline constexpr const char* kWheelVelocity = "UNSUPPORTED_WHEEL_VELOCITY";
+inline constexpr const char* kChipKick = "UNSUPPORTED_CHIP_KICK";
+inline constexpr const char* kDribbler = "UNSUPPORTED_DRIBBLER";
+inline constexpr const char* kUnknownRobot = "UNKNOWN_ROBOT";
+inline constexpr const char* kInvalidValue = "INVALID_VALUE";
+inline constexpr const char* kBallHeight = "UNSUPPORTED_BALL_HEIGHT";
+inline constexpr const char* kByForce = "UNSUPPORTED_BY_FORCE";
+inline constexpr const char* kOutsideField = "OUTSIDE_FIELD";
+inline constexpr const char* kTeamFull = "TEAM_FULL";
+inline constexpr const char* kGeometry = "UNSUPPORTED_GEOMETRY_CHANGE";
+inline constexpr const char* kRobotSpecs = "UNSUPPORTED_ROBOT_SPECS";
+inline constexpr const char* kRealism = "UNSUPPORTED_REALISM_CONFIG";
+inline constexpr const char* kSpeed = "INVALID_SIMULATION_SPEED";
+}  // namespace error_code
+
+}  // namespace sslrl::net

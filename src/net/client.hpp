@@ -1,0 +1,118 @@
+#pragma once
+// Client mode: sslrl's skills playing in any SSL simulator (ours, grSim, the ER-Force
+// simulator) or on a real field. Vision in from any SSL source, a tracker, commands out
+// through the simulation protocol or grSim's packet; and whole experiments driven through an
+// external simulator's control port, judged from vision.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "net/tracker.hpp"
+#include "net/udp.hpp"
+#include "net/wire_types.hpp"
+#include "sim/commands.hpp"
+#include "sim/model.hpp"
+#include "tasks/evaluation.hpp"
+#include "tasks/shoot_task.hpp"
+
+namespace sslrl::net {
+
+enum class Protocol { simulation, grsim };
+
+// Receives SSL_WrapperPackets: joins the group for a multicast address, binds it otherwise.
+class VisionClient {
+ public:
+  VisionClient(Endpoint vision, std::uint32_t multicast_iface);
+  // Waits up to timeout_s for the first packet, then takes whatever else is queued. Returns the
+  // detection frames in arrival order; geometry is kept (geometry()).
+  std::vector<DetectionFrame> poll(double timeout_s);
+  const std::optional<FieldGeometry>& geometry() const { return geometry_; }
+  std::uint64_t received() const { return received_; }
+  std::uint64_t malformed() const { return malformed_; }
+
+ private:
+  UdpSocket socket_;
+  std::vector<char> buffer_;
+  std::optional<FieldGeometry> geometry_;
+  std::uint64_t received_ = 0;
+  std::uint64_t malformed_ = 0;
+};
+
+// Sends robot commands for one team and reads the simulator's answers.
+class CommandSender {
+ public:
+  CommandSender(Endpoint to, Protocol protocol, sim::Team team);
+  void send(int id, const sim::RobotCommand& c, double heading, double default_kick_speed);
+  void stop(int id);
+  // Teleports (SimulatorControl to `control`, or grSim_Replacement for grSim).
+  void teleport(const Endpoint& control, const SimulatorControl& c);
+  // Reads pending responses; returns the errors they carried.
+  std::vector<SimulatorError> drain_responses();
+  std::uint64_t sent() const { return sent_; }
+
+ private:
+  UdpSocket socket_;
+  Endpoint to_;
+  Protocol protocol_;
+  sim::Team team_;
+  std::vector<char> buffer_;
+  std::uint64_t sent_ = 0;
+};
+
+struct ClientConfig {
+  Endpoint vision{0xE0051702, 10020};
+  std::uint32_t multicast_interface = 0;
+  Endpoint control{kLoopback, 10301};    // robot control port (or grSim's 20011)
+  Endpoint simulator_control{kLoopback, 10300};
+  Protocol protocol = Protocol::simulation;
+  sim::Team team = sim::Team::blue;
+  int robot = 0;
+  double latency = 0.0;                  // s, the tracker extrapolates this far past capture
+  double vision_timeout = 3.0;           // wall s without vision: give up (std::runtime_error)
+  TrackerParams tracker{};
+};
+
+// A skill's decision for robot slot 0 of an observation (the agent), once per vision frame.
+using Skill = std::function<sim::RobotCommand(const sim::Observation& obs, double t)>;
+
+struct PlayConfig {
+  ClientConfig client;
+  sim::ModelParams model;                // used until geometry arrives
+  double duration = 0.0;                 // wall s; 0: until stopped
+  bool until_goal = false;               // stop once the ball is in the +x goal
+  double kick_speed = 5.0;               // m/s, when a command has none
+};
+
+struct PlayResult {
+  std::uint64_t frames = 0;
+  std::uint64_t commands = 0;
+  bool goal = false;
+  double goal_time = -1.0;               // s after the first frame
+  std::vector<SimulatorError> errors;    // first few errors the simulator returned
+};
+
+PlayResult play(const PlayConfig& config, const std::function<Skill(const sim::Model&)>& make_skill,
+                const std::atomic<bool>& stop, std::ostream* status);
+
+// Experiment episodes in an external simulator: for each seed, teleport to the task's start
+// state, play `make_skill` until the outcome is clear from vision, and judge it as the task
+// does (goal, missed, ball lost, timeout; a push cannot be told from a kick by vision and is
+// judged by where the ball goes).
+struct ExternalEvalConfig {
+  ClientConfig client;
+  double settle_timeout = 2.0;           // wall s for a teleport to show in vision
+  double kick_detect_speed = 1.0;        // m/s: a faster ball has been kicked
+};
+
+std::vector<tasks::EpisodeResult> run_external_episodes(
+    const tasks::ShootTask& task, std::span<const std::uint64_t> seeds,
+    const std::function<Skill(const sim::Model&, const tasks::ShootState&)>& make_skill,
+    const ExternalEvalConfig& config, const std::atomic<bool>& stop, std::ostream* status);
+
+}  // namespace sslrl::net

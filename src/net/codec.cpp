@@ -1,0 +1,52 @@
+#include "net/codec.hpp"
+
+#include "net/convert.hpp"
+
+namespace sslrl::net {
+
+namespace {
+
+template <class Proto>
+std::string serialize(const Proto& p) {
+  std::string out;
+  p.SerializeToString(&out);
+  return out;
+}
+
+// Truncated or garbled input fails the parse; a message without its required fields fails
+// IsInitialized (checked here rather than by ParseFromArray, which would log every refusal).
+template <class Proto, class Wire>
+std::optional<Wire> parse(Bytes bytes) {
+  if (bytes.size() > kMaxMessageBytes) return std::nullopt;
+  Proto p;
+  if (!p.ParsePartialFromArray(bytes.data(), static_cast<int>(bytes.size())) || !p.IsInitialized()) {
+    return std::nullopt;
+  }
+  return from_proto(p);
+}
+
+}  // namespace
+
+std::string encode(const VisionPacket& p) { return serialize(to_proto(p)); }
+std::string encode(const RobotControl& c) { return serialize(to_proto(c)); }
+std::string encode(const RobotControlResponse& r) { return serialize(to_proto(r)); }
+std::string encode(const SimulatorCommand& c) { return serialize(to_proto(c)); }
+std::string encode(const SimulatorResponse& r) { return serialize(to_proto(r)); }
+std::string encode(const GrsimPacket& p) { return serialize(to_proto(p)); }
+std::string encode(const Referee& r) { return serialize(to_proto(r)); }
+
+std::optional<VisionPacket> decode_vision(Bytes b) { return parse<proto::SSL_WrapperPacket, VisionPacket>(b); }
+std::optional<RobotControl> decode_robot_control(Bytes b) { return parse<proto::RobotControl, RobotControl>(b); }
+std::optional<RobotControlResponse> decode_robot_control_response(Bytes b) {
+  return parse<proto::RobotControlResponse, RobotControlResponse>(b);
+}
+std::optional<SimulatorCommand> decode_simulator_command(Bytes b) {
+  return parse<proto::SimulatorCommand, SimulatorCommand>(b);
+}
+std::optional<SimulatorResponse> decode_simulator_response(Bytes b) {
+  return parse<proto::SimulatorResponse, SimulatorResponse>(b);
+}
+std::optional<GrsimPacket> decode_grsim(Bytes b) { return parse<proto::grSim_Packet, GrsimPacket>(b); }
+std::optional<Referee> decode_referee(Bytes b) { return parse<proto::Referee, Referee>(b); }
+
+}  // namespace sslrl::net
