@@ -11,6 +11,7 @@ packages=(
   libspdlog-dev libfmt-dev
   nlohmann-json3-dev     # app: --json outputs
   libgtest-dev libgmock-dev libbenchmark-dev
+  libprotobuf-dev protobuf-compiler  # net: SSL wire formats
 )
 
 missing=()

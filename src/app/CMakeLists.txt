@@ -12,6 +12,7 @@ add_library(sslrl_app_lib STATIC
   trajectory_json.cpp
   experiment.cpp
   train_command.cpp
+  net_commands.cpp
   version.cpp)
 add_library(sslrl::app ALIAS sslrl_app_lib)
 target_include_directories(sslrl_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src
@@ -23,7 +24,7 @@ file(READ ${SSLRL_DEFAULT_EXPERIMENT} SSLRL_DEFAULT_EXPERIMENT_TEXT)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/app/default_experiment.inc
   CONTENT "R\"sslrl_toml(@SSLRL_DEFAULT_EXPERIMENT_TEXT@)sslrl_toml\"\n" @ONLY)
 target_link_libraries(sslrl_app_lib
-  PUBLIC sslrl::sim sslrl::tasks sslrl::rl CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC sslrl::sim sslrl::tasks sslrl::rl sslrl::net CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE sslrl::options tomlplusplus::tomlplusplus)
 # Multi-config generators have no CMAKE_BUILD_TYPE; the generator expression covers both.
 target_compile_definitions(sslrl_app_lib PRIVATE

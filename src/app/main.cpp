@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "app/bench_command.hpp"
+#include "app/net_commands.hpp"
 #include "app/scene.hpp"
 #include "app/sim_command.hpp"
 #include "app/train_command.hpp"
@@ -54,6 +55,14 @@ int main(int argc, char** argv) {
   EvalOptions eval_options;
   CLI::App* train = add_train_command(app, train_options);
   CLI::App* eval = add_eval_command(app, eval_options);
+  SimServerOptions sim_server_options;
+  PlayOptions play_options;
+  ReplayOptions replay_options;
+  ExternalEvalOptions external_options;
+  CLI::App* sim_server = add_sim_server_command(app, sim_server_options);
+  CLI::App* play = add_play_command(app, play_options);
+  CLI::App* replay = add_replay_command(app, replay_options);
+  add_external_eval_options(*eval, external_options);
 
   try {
     app.parse(argc, argv);
@@ -73,7 +82,11 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return run_sim(sim_options, std::cout);
     if (bench->parsed()) return run_bench(bench_options, std::cout);
     if (train->parsed()) return run_train(train_options, std::cout);
+    if (eval->parsed() && external_options.active()) return run_external_eval(eval_options, external_options, std::cout);
     if (eval->parsed()) return run_eval(eval_options, std::cout);
+    if (sim_server->parsed()) return run_sim_server(sim_server_options, std::cout);
+    if (play->parsed()) return run_play(play_options, std::cout);
+    if (replay->parsed()) return run_replay(replay_options, std::cout);
   } catch (const InputError& e) {
     fmt::print(stderr, "sslrl: error: {}\n", e.what());
     return kExitBadInput;

@@ -49,11 +49,18 @@ std::vector<DetectionFrame> VisionClient::poll(double timeout_s) {
       ++malformed_;
       continue;
     }
+    if (log_) {
+      const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+      log_->write({static_cast<std::int64_t>(now * 1e9), static_cast<std::int32_t>(LogMessageType::vision_2014),
+                   std::string(buffer_.data(), d->size)});
+    }
     if (p->geometry) geometry_ = p->geometry;
     if (p->detection) frames.push_back(std::move(*p->detection));
   }
   return frames;
 }
+
+void VisionClient::log_to(const std::string& path) { log_ = std::make_shared<LogWriter>(path); }
 
 CommandSender::CommandSender(Endpoint to, Protocol protocol, sim::Team team)
     : socket_(UdpSocket::bind({0, 0})), to_(to), protocol_(protocol), team_(team), buffer_(kMaxMessageBytes + 1) {}
@@ -168,6 +175,7 @@ std::vector<tasks::EpisodeResult> run_external_episodes(
   const tasks::ShootTaskConfig& tc = task.config();
   const sim::Model& model = task.model();
   VisionClient vision(cc.vision, cc.multicast_interface);
+  if (!config.log_path.empty()) vision.log_to(config.log_path);
   CommandSender sender(cc.control, cc.protocol, cc.team);
   std::vector<tasks::EpisodeResult> results;
   const double episode_limit = tc.max_decisions * tc.decision_steps * model.timing.dt;  // s, the task's n_max

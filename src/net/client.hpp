@@ -8,11 +8,13 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "net/ssl_log.hpp"
 #include "net/tracker.hpp"
 #include "net/udp.hpp"
 #include "net/wire_types.hpp"
@@ -33,6 +35,9 @@ class VisionClient {
   // detection frames in arrival order; geometry is kept (geometry()).
   std::vector<DetectionFrame> poll(double timeout_s);
   const std::optional<FieldGeometry>& geometry() const { return geometry_; }
+  // Every decodable packet received from now on goes to this SSL log (type vision 2014,
+  // stamped with the receive time), as a team's logger would record it.
+  void log_to(const std::string& path);
   std::uint64_t received() const { return received_; }
   std::uint64_t malformed() const { return malformed_; }
 
@@ -40,6 +45,7 @@ class VisionClient {
   UdpSocket socket_;
   std::vector<char> buffer_;
   std::optional<FieldGeometry> geometry_;
+  std::shared_ptr<LogWriter> log_;
   std::uint64_t received_ = 0;
   std::uint64_t malformed_ = 0;
 };
@@ -108,6 +114,7 @@ struct ExternalEvalConfig {
   ClientConfig client;
   double settle_timeout = 2.0;           // wall s for a teleport to show in vision
   double kick_detect_speed = 1.0;        // m/s: a faster ball has been kicked
+  std::string log_path;                  // SSL log of the vision received; empty: none
 };
 
 std::vector<tasks::EpisodeResult> run_external_episodes(

@@ -1,0 +1,404 @@
+#include "app/net_commands.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <system_error>
+#include <thread>
+
+#include "app/atomic_file.hpp"
+#include "app/option_values.hpp"
+#include "app/scene.hpp"
+#include "net/client.hpp"
+#include "net/codec.hpp"
+#include "net/sim_server.hpp"
+#include "net/ssl_log.hpp"
+#include "rl/learner.hpp"
+#include "rl/model_file.hpp"
+#include "rl/td_value_iteration.hpp"
+#include "skills/shoot.hpp"
+
+namespace sslrl::app {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+// SIGINT and SIGTERM end the command cleanly (counters printed, log closed).
+void install_stop_handlers() {
+  g_stop.store(false);
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+net::Endpoint endpoint_option(std::string_view option, const std::string& text,
+                              std::optional<std::uint16_t> default_port = {}) {
+  const auto e = net::parse_endpoint(text, default_port);
+  if (!e) {
+    throw InputError(fmt::format("{}: '{}' is not an address; expected A.B.C.D:PORT (IPv4) or localhost:PORT", option, text));
+  }
+  return *e;
+}
+
+std::uint32_t interface_option(std::string_view option, const std::string& text) {
+  if (text.empty()) return 0;
+  const auto a = net::parse_ipv4(text);
+  if (!a) throw InputError(fmt::format("{}: '{}' is not an IPv4 interface address, e.g. 127.0.0.1", option, text));
+  return *a;
+}
+
+sim::FieldPreset field_option(const std::string& text) {
+  const auto p = sim::parse_field_preset(text);
+  if (!p) throw InputError(fmt::format("--field: '{}' is not a field preset; allowed: {}", text, sim::kFieldPresetNames));
+  return *p;
+}
+
+net::Protocol protocol_option(const std::string& text) {
+  return text == "grsim" ? net::Protocol::grsim : net::Protocol::simulation;
+}
+
+std::string what_of(const std::system_error& e) { return e.what(); }
+
+ExperimentConfig load_experiment(const std::string& path) {
+  return path.empty() ? default_experiment() : load_experiment_file(path);
+}
+
+// A learned skill in client mode: the task's action chosen from the tracked state, held for
+// decision_steps frames as in the task.
+net::Skill learned_skill(std::shared_ptr<const tasks::ShootTask> task, std::shared_ptr<const rl::Mlp> mlp, double gamma,
+                         sim::Vec2 target) {
+  auto policy = std::make_shared<rl::ValueGreedyPolicy<tasks::ShootTask>>(*task, *mlp, gamma);
+  auto held = std::make_shared<sim::RobotCommand>();
+  auto frames = std::make_shared<int>(0);
+  return [task, mlp, policy, held, frames, target](const sim::Observation& obs, double) {
+    if ((*frames)++ % task->config().decision_steps == 0) {
+      tasks::ShootState s;
+      s.world = sim::make_state(0);
+      const sim::RobotObservation& me = obs.robots[0];
+      sim::add_robot(s.world, sim::Team::blue, 0, me.pos, me.heading, me.vel, me.omega);
+      sim::place_ball(task->model(), s.world, obs.ball_pos, obs.ball_vel);
+      s.target = target;
+      *held = task->command((*policy)(s));
+    }
+    return *held;
+  };
+}
+
+}  // namespace
+
+CLI::App* add_sim_server_command(CLI::App& app, SimServerOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "sim-server",
+      "Run the simulator as an SSL simulator on the network: vision to the multicast group, robot "
+      "control (simulation protocol) on 10301/10302, simulator control on 10300, grSim commands on 20011");
+  cmd->add_option("--field", o.field, "Field preset: thesis, div_b or div_a (default div_b)");
+  cmd->add_option("--blue", o.blue, "Blue robots at the start, 0-16 (default 6)")->check(CLI::Range(0, 16));
+  cmd->add_option("--yellow", o.yellow, "Yellow robots at the start, 0-16 (default 6)")->check(CLI::Range(0, 16));
+  cmd->add_option("--realism", o.realism,
+                  "Vision realism: none (exact) or realistic (2 mm, 0.01 rad noise, ball 2 frames late)")
+      ->check(CLI::IsMember({"none", "realistic"}));
+  cmd->add_option("--vision-address", o.vision_address, "Where vision goes, multicast or unicast (default 224.5.23.2:10020)");
+  cmd->add_flag("--localhost", o.localhost, "Bind the ports on 127.0.0.1 only and send multicast on the loopback interface");
+  cmd->add_option("--speed", o.speed, "Simulated seconds per wall-clock second, 0.01-100 (default 1: real time)")
+      ->check(CLI::Range(0.01, 100.0));
+  cmd->add_option("--duration", o.duration, "Stop after this many simulated seconds (default: run until SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 1e7));
+  cmd->add_option("--control-port", o.control_port, "Simulator control port (default 10300; 0: any free port)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--blue-port", o.blue_port, "Blue robot control port (default 10301; 0: any)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--yellow-port", o.yellow_port, "Yellow robot control port (default 10302; 0: any)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--grsim-port", o.grsim_port, "grSim command port (default 20011; 0: any)")->check(CLI::Range(0, 65535));
+  cmd->add_option("--log", o.log, "Write every vision packet sent to this SSL log file");
+  cmd->add_option("--ball", o.ball, "Ball start position X,Y in m (default 0,0)");
+  cmd->add_option("--seed", o.seed, "Seed of the vision noise (default 1)");
+  return cmd;
+}
+
+CLI::App* add_play_command(CLI::App& app, PlayOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "play", "Play a skill in an SSL simulator (or on a field) from its vision: sslrl sim-server, grSim, ER-Force");
+  cmd->add_option("--skill", o.skill, "handcoded-shoot, or a model file written by 'sslrl train'");
+  cmd->add_option("--config", o.config, "Experiment config of the model file (default: the embedded Experiment 1)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--team", o.team, "blue or yellow (default blue)")->check(CLI::IsMember({"blue", "yellow"}));
+  cmd->add_option("--robot", o.robot, "Robot id, 0-15 (default 0)")->check(CLI::Range(0, 15));
+  cmd->add_option("--vision", o.vision, "Vision address (default 224.5.23.2:10020, grSim's and ER-Force's)");
+  cmd->add_option("--vision-interface", o.vision_interface, "Interface to join the vision multicast group on, e.g. 127.0.0.1");
+  cmd->add_option("--control", o.control,
+                  "Robot control address (default 127.0.0.1:10301 blue, :10302 yellow; 127.0.0.1:20011 with --protocol grsim)");
+  cmd->add_option("--protocol", o.protocol, "simulation (SSL simulation protocol) or grsim (grSim_Packet)")
+      ->check(CLI::IsMember({"simulation", "grsim"}));
+  cmd->add_option("--target", o.target, "Shot target X,Y in m (default: the centre of the +x goal)");
+  cmd->add_option("--field", o.field, "Field preset until the simulator's geometry arrives (default div_b)");
+  cmd->add_option("--duration", o.duration, "Stop after this many wall-clock seconds (default: until SIGINT/SIGTERM)")
+      ->check(CLI::Range(0.0, 1e7));
+  cmd->add_flag("--until-goal", o.until_goal, "Stop once the ball is in the +x goal (exit code 0), printing the time");
+  cmd->add_option("--latency", o.latency, "s the tracker extrapolates beyond the capture time (default 0)")
+      ->check(CLI::Range(0.0, 1.0));
+  return cmd;
+}
+
+CLI::App* add_replay_command(CLI::App& app, ReplayOptions& o) {
+  CLI::App* cmd = app.add_subcommand("replay", "Read an SSL log file: print a summary, and send its vision packets out again");
+  cmd->add_option("file", o.file, "SSL log file (SSL_LOG_FILE, version 1)")->required();
+  cmd->add_option("--vision", o.vision, "Send the vision packets to this address, e.g. 224.5.23.2:10020 (default: summary only)");
+  cmd->add_option("--vision-interface", o.vision_interface, "Interface for multicast, e.g. 127.0.0.1");
+  cmd->add_option("--speed", o.speed, "Replay speed against the recorded times (default 1; 0: as fast as possible)")
+      ->check(CLI::Range(0.0, 1000.0));
+  return cmd;
+}
+
+void add_external_eval_options(CLI::App& eval, ExternalEvalOptions& o) {
+  eval.add_option("--external", o.external,
+                  "Also play the test episodes in an external simulator through its control port (e.g. 127.0.0.1:10300)");
+  eval.add_option("--vision", o.vision, "With --external: its vision address (default 224.5.23.2:10020)");
+  eval.add_option("--vision-interface", o.vision_interface, "With --external: interface for the vision multicast group");
+  eval.add_option("--control", o.control, "With --external: robot control address (default: the --external host, port 10301)");
+  eval.add_option("--protocol", o.protocol, "With --external: simulation or grsim (teleports through grSim_Replacement)")
+      ->check(CLI::IsMember({"simulation", "grsim"}));
+  eval.add_option("--log", o.log, "With --external: write the vision received to this SSL log file");
+}
+
+int run_sim_server(const SimServerOptions& o, std::ostream& out) {
+  net::SimServerConfig c;
+  const sim::FieldPreset preset = field_option(o.field);
+  c.model.field = sim::field_preset(preset);
+  if (o.realism == "realistic") {
+    c.model.vision.position_noise = 0.002;
+    c.model.vision.angle_noise = 0.01;
+    c.model.vision.latency_frames = 2;
+  }
+  c.blue = o.blue;
+  c.yellow = o.yellow;
+  c.vision = endpoint_option("--vision-address", o.vision_address);
+  c.bind_address = o.localhost ? net::kLoopback : 0;
+  c.multicast_interface = o.localhost ? net::kLoopback : 0;
+  c.speed = o.speed;
+  c.duration = o.duration;
+  c.control_port = static_cast<std::uint16_t>(o.control_port);
+  c.blue_port = static_cast<std::uint16_t>(o.blue_port);
+  c.yellow_port = static_cast<std::uint16_t>(o.yellow_port);
+  c.grsim_port = static_cast<std::uint16_t>(o.grsim_port);
+  c.log_path = o.log;
+  c.seed = o.seed;
+  if (!o.ball.empty()) {
+    c.ball = parse_vec2_option("--ball", o.ball);
+    const sim::Model m = sim::make_model(c.model);
+    if (std::abs(c.ball->x) > m.wall_max.x - m.ball.radius || std::abs(c.ball->y) > m.wall_max.y - m.ball.radius) {
+      throw InputError(fmt::format("--ball: ({}, {}) m is outside the walls of {}", c.ball->x, c.ball->y, o.field));
+    }
+  }
+  if (!o.log.empty()) {
+    if (const std::string e = check_output_path(o.log); !e.empty()) throw InputError(fmt::format("--log: {}", e));
+  }
+  std::unique_ptr<net::SimServer> server;
+  try {
+    server = std::make_unique<net::SimServer>(c);
+  } catch (const std::system_error& e) {
+    throw InputError(what_of(e));
+  }
+  install_stop_handlers();
+  out << fmt::format("sslrl sim-server: field {}, {} blue + {} yellow robots, realism {}, speed {}x, vision to {}\n", o.field,
+                     o.blue, o.yellow, o.realism, o.speed, c.vision.to_string());
+  out << fmt::format("ports: control={} blue={} yellow={} grsim={}\n", server->control_port(), server->blue_port(),
+                     server->yellow_port(), server->grsim_port())
+      << std::flush;
+  server->run(g_stop, &out);
+  out << "counters: " << net::describe(server->counters()) << "\n" << std::flush;
+  return 0;
+}
+
+int run_play(const PlayOptions& o, std::ostream& out) {
+  net::PlayConfig pc;
+  net::ClientConfig& cc = pc.client;
+  cc.team = o.team == "yellow" ? sim::Team::yellow : sim::Team::blue;
+  cc.robot = o.robot;
+  cc.protocol = protocol_option(o.protocol);
+  cc.vision = endpoint_option("--vision", o.vision);
+  cc.multicast_interface = interface_option("--vision-interface", o.vision_interface);
+  const std::uint16_t default_port =
+      cc.protocol == net::Protocol::grsim ? 20011 : (cc.team == sim::Team::blue ? 10301 : 10302);
+  cc.control = o.control.empty() ? net::Endpoint{net::kLoopback, default_port}
+                                 : endpoint_option("--control", o.control, default_port);
+  cc.latency = o.latency;
+  pc.model.field = sim::field_preset(field_option(o.field));
+  pc.duration = o.duration;
+  pc.until_goal = o.until_goal;
+  std::optional<sim::Vec2> target;
+  if (!o.target.empty()) target = parse_vec2_option("--target", o.target);
+
+  std::function<net::Skill(const sim::Model&)> make_skill;
+  if (o.skill == "handcoded-shoot") {
+    make_skill = [target](const sim::Model& m) -> net::Skill {
+      const sim::Vec2 goal = target.value_or(sim::Vec2{0.5 * m.field.length, 0.0});
+      return [m, goal](const sim::Observation& obs, double) { return skills::shoot(m, obs, 0, goal); };
+    };
+  } else {
+    if (!std::filesystem::exists(o.skill)) {
+      throw InputError(fmt::format("--skill: '{}' is neither handcoded-shoot nor an existing model file", o.skill));
+    }
+    const ExperimentConfig x = load_experiment(o.config);
+    std::shared_ptr<rl::Mlp> mlp;
+    try {
+      mlp = std::make_shared<rl::Mlp>(rl::load_model(o.skill, x.mlp).mlp);
+    } catch (const rl::ModelFileError& e) {
+      throw InputError(e.what());
+    }
+    const double gamma = x.learner.gamma;
+    const tasks::ShootTaskConfig task_config = x.task;
+    pc.kick_speed = task_config.kick_speed;
+    make_skill = [task_config, mlp, gamma, target](const sim::Model& m) -> net::Skill {
+      // The task's physics come from the experiment; the field from the simulator's geometry.
+      tasks::ShootTaskConfig tc = task_config;
+      tc.model.field = m.field;
+      auto task = std::make_shared<const tasks::ShootTask>(tc);
+      return learned_skill(task, mlp, gamma, target.value_or(sim::Vec2{0.5 * m.field.length, tc.target_y}));
+    };
+  }
+  std::unique_ptr<net::PlayResult> result;
+  install_stop_handlers();
+  out << fmt::format("sslrl play: {} {} {}, vision {}, control {} ({})\n", o.skill, o.team, o.robot, cc.vision.to_string(),
+                     cc.control.to_string(), o.protocol)
+      << std::flush;
+  try {
+    result = std::make_unique<net::PlayResult>(net::play(pc, make_skill, g_stop, &out));
+  } catch (const std::system_error& e) {
+    throw InputError(what_of(e));
+  }
+  for (const net::SimulatorError& e : result->errors) out << fmt::format("simulator error {}: {}\n", e.code, e.message);
+  out << fmt::format("frames {}, commands sent {}{}\n", result->frames, result->commands,
+                     result->goal ? fmt::format(", goal after {:.2f} s", result->goal_time) : "");
+  if (o.until_goal && !result->goal) return 1;
+  return 0;
+}
+
+int run_replay(const ReplayOptions& o, std::ostream& out) {
+  net::LogContents log;
+  try {
+    log = net::read_log(o.file);
+  } catch (const std::runtime_error& e) {
+    throw InputError(e.what());
+  }
+  std::optional<net::Endpoint> to;
+  if (!o.vision.empty()) to = endpoint_option("--vision", o.vision);
+  const std::uint32_t iface = interface_option("--vision-interface", o.vision_interface);
+  std::array<std::int64_t, 8> by_type{};
+  std::int64_t detections = 0, geometries = 0, undecodable = 0;
+  for (const net::LogRecord& r : log.records) {
+    by_type[static_cast<std::size_t>(std::clamp(r.type, 0, 7))]++;
+    if (r.type == static_cast<int>(net::LogMessageType::vision_2014)) {
+      const auto p = net::decode_vision(r.message);
+      if (!p) {
+        ++undecodable;
+      } else {
+        detections += p->detection ? 1 : 0;
+        geometries += p->geometry ? 1 : 0;
+      }
+    }
+  }
+  const double span = log.records.empty() ? 0.0
+                                          : static_cast<double>(log.records.back().timestamp_ns - log.records.front().timestamp_ns) * 1e-9;
+  out << fmt::format("{}: SSL log version {}, {} records over {:.2f} s{}\n", o.file, log.version, log.records.size(), span,
+                     log.truncated ? " (cut off after the last complete record)" : "");
+  out << fmt::format("  vision 2014: {} ({} detection, {} geometry, {} undecodable); referee: {}; tracker: {}; other: {}\n",
+                     by_type[4], detections, geometries, undecodable, by_type[3], by_type[5],
+                     static_cast<std::int64_t>(log.records.size()) - by_type[4] - by_type[3] - by_type[5]);
+  if (!to) return 0;
+  install_stop_handlers();
+  net::UdpSocket sender = net::UdpSocket::sender(iface);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::int64_t t0 = log.records.empty() ? 0 : log.records.front().timestamp_ns;
+  std::int64_t sent = 0;
+  for (const net::LogRecord& r : log.records) {
+    if (g_stop.load()) break;
+    if (r.type != static_cast<int>(net::LogMessageType::vision_2014)) continue;
+    if (o.speed > 0) {
+      const auto due = wall0 + std::chrono::nanoseconds(static_cast<std::int64_t>(static_cast<double>(r.timestamp_ns - t0) / o.speed));
+      std::this_thread::sleep_until(due);
+    }
+    if (sender.send_to(*to, r.message)) ++sent;
+  }
+  out << fmt::format("sent {} vision packets to {}\n", sent, to->to_string());
+  return 0;
+}
+
+int run_external_eval(const EvalOptions& eo, const ExternalEvalOptions& o, std::ostream& out) {
+  if (eo.model.empty() && eo.policy.empty()) throw InputError("eval: give --model FILE or --policy handcoded|random");
+  if (eo.policy == "random") throw InputError("--external: plays --model FILE or --policy handcoded (not random)");
+  net::ExternalEvalConfig ec;
+  net::ClientConfig& cc = ec.client;
+  cc.protocol = protocol_option(o.protocol);
+  cc.simulator_control = endpoint_option("--external", o.external, cc.protocol == net::Protocol::grsim ? 20011 : 10300);
+  cc.vision = endpoint_option("--vision", o.vision);
+  cc.multicast_interface = interface_option("--vision-interface", o.vision_interface);
+  const std::uint16_t robot_port = cc.protocol == net::Protocol::grsim ? cc.simulator_control.port : 10301;
+  cc.control = o.control.empty() ? net::Endpoint{cc.simulator_control.address, robot_port}
+                                 : endpoint_option("--control", o.control, robot_port);
+  if (!eo.json.empty()) {
+    if (const std::string e = check_output_path(eo.json); !e.empty()) throw InputError(fmt::format("--json: {}", e));
+  }
+  if (!o.log.empty()) {
+    if (const std::string e = check_output_path(o.log); !e.empty()) throw InputError(fmt::format("--log: {}", e));
+    ec.log_path = o.log;
+  }
+  const ExperimentConfig x = load_experiment(eo.config);
+  const tasks::ShootTask task(x.task);
+  const int episodes = eo.episodes.value_or(x.test_episodes);
+  std::shared_ptr<rl::Mlp> mlp;
+  if (!eo.model.empty()) {
+    try {
+      mlp = std::make_shared<rl::Mlp>(rl::load_model(eo.model, x.mlp).mlp);
+    } catch (const rl::ModelFileError& e) {
+      throw InputError(e.what());
+    }
+  }
+  const std::string name = mlp ? "learned" : "handcoded";
+  // Ours first, on the same test episodes.
+  const tasks::EvaluationSummary ours = mlp ? evaluate_learned(x, task, *mlp, episodes, eo.threads)
+                                            : evaluate_handcoded(x, task, episodes, eo.threads);
+  out << x.title << " (" << x.source << "), " << episodes << " test episodes from seed " << x.learner.test_seed << "\n";
+  out << summary_line(name + " (sslrl)", ours) << "\n" << std::flush;
+
+  const auto seeds = rl::test_episode_seeds(x.learner.test_seed, episodes);
+  auto shared_task = std::make_shared<const tasks::ShootTask>(x.task);
+  const double gamma = x.learner.gamma;
+  auto make_skill = [&](const sim::Model& m, const tasks::ShootState& s) -> net::Skill {
+    if (mlp) return learned_skill(shared_task, mlp, gamma, s.target);
+    const sim::Vec2 goal = s.target;
+    return [&m, goal](const sim::Observation& obs, double) { return skills::shoot(m, obs, 0, goal); };
+  };
+  install_stop_handlers();
+  std::vector<tasks::EpisodeResult> results;
+  try {
+    results = net::run_external_episodes(task, seeds, make_skill, ec, g_stop, nullptr);
+  } catch (const std::system_error& e) {
+    throw InputError(what_of(e));
+  }
+  const tasks::EvaluationSummary theirs = tasks::summarize(results);
+  out << summary_line(name + " (" + o.external + ")", theirs) << "\n";
+  const tasks::Interval a = ours.ci95(), b = theirs.ci95();
+  const bool agree = ours.success_rate() >= b.lo && ours.success_rate() <= b.hi && theirs.success_rate() >= a.lo &&
+                     theirs.success_rate() <= a.hi;
+  out << fmt::format("success rates {}: sslrl {:.1f}%, external {:.1f}%\n",
+                     agree ? "agree (each inside the other's 95% CI)" : "DIFFER (outside each other's 95% CI)",
+                     100.0 * ours.success_rate(), 100.0 * theirs.success_rate());
+  if (!eo.json.empty()) {
+    AtomicFile f(eo.json);
+    f.stream() << "{\"sslrl\": " << summary_json(x, name, ours) << ",\n \"external\": " << summary_json(x, name, theirs)
+               << ",\n \"external_address\": \"" << o.external << "\", \"agree\": " << (agree ? "true" : "false") << "}\n";
+    f.commit();
+  }
+  return results.size() == static_cast<std::size_t>(episodes) ? 0 : 1;
+}
+
+}  // namespace sslrl::app

@@ -1,0 +1,80 @@
+#pragma once
+// The network commands: `sslrl sim-server` (our simulator as an SSL simulator), `sslrl play`
+// (our skills in any SSL simulator, from its vision), `sslrl replay` (an SSL log back out as
+// vision), and `sslrl eval --external ADDR` (an experiment's test episodes in an external
+// simulator, next to ours). docs/interop.md describes the protocols, docs/cli.md the options.
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/train_command.hpp"
+
+namespace sslrl::app {
+
+struct SimServerOptions {
+  std::string field = "div_b";
+  int blue = 6;
+  int yellow = 6;
+  std::string realism = "none";
+  std::string vision_address = "224.5.23.2:10020";
+  bool localhost = false;
+  double speed = 1.0;
+  double duration = 0.0;       // simulated s; 0: until SIGINT/SIGTERM
+  int control_port = 10300;
+  int blue_port = 10301;
+  int yellow_port = 10302;
+  int grsim_port = 20011;
+  std::string log;
+  std::string ball;            // "X,Y"
+  std::uint64_t seed = 1;
+};
+
+struct PlayOptions {
+  std::string skill = "handcoded-shoot";  // or a model file
+  std::string config;          // experiment of a model file; default the embedded Experiment 1
+  std::string team = "blue";
+  int robot = 0;
+  std::string vision = "224.5.23.2:10020";
+  std::string vision_interface;  // multicast interface address; default: the system's
+  std::string control;         // default 127.0.0.1:10301 (blue) / 10302 (yellow) / 20011 (grsim)
+  std::string protocol = "simulation";
+  std::string target;          // "X,Y"; default the centre of the +x goal
+  std::string field = "div_b";  // until the geometry arrives
+  double duration = 0.0;       // wall s; 0: until stopped
+  bool until_goal = false;
+  double latency = 0.0;
+};
+
+struct ReplayOptions {
+  std::string file;
+  std::string vision;          // send vision packets here; empty: summary only
+  std::string vision_interface;
+  double speed = 1.0;          // 0: as fast as possible
+};
+
+struct ExternalEvalOptions {
+  std::string external;        // simulator control address, e.g. 127.0.0.1:10300
+  std::string vision = "224.5.23.2:10020";
+  std::string vision_interface;
+  std::string control;         // robot control address; default: external's host, port 10301
+  std::string protocol = "simulation";
+  std::string log;             // SSL log of the vision received
+  bool active() const { return !external.empty(); }
+};
+
+CLI::App* add_sim_server_command(CLI::App& app, SimServerOptions& options);
+CLI::App* add_play_command(CLI::App& app, PlayOptions& options);
+CLI::App* add_replay_command(CLI::App& app, ReplayOptions& options);
+// Adds --external, --vision, --vision-interface, --control, --protocol and --log to `eval`.
+void add_external_eval_options(CLI::App& eval, ExternalEvalOptions& options);
+
+int run_sim_server(const SimServerOptions& options, std::ostream& out);
+int run_play(const PlayOptions& options, std::ostream& out);
+int run_replay(const ReplayOptions& options, std::ostream& out);
+int run_external_eval(const EvalOptions& eval, const ExternalEvalOptions& options, std::ostream& out);
+
+}  // namespace sslrl::app
