@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <iostream>
 #include <ostream>
 #include <system_error>
 #include <thread>
@@ -380,9 +381,11 @@ int run_external_eval(const EvalOptions& eo, const ExternalEvalOptions& o, std::
   install_stop_handlers();
   std::vector<tasks::EpisodeResult> results;
   try {
-    results = net::run_external_episodes(task, seeds, make_skill, ec, g_stop, nullptr);
+    results = net::run_external_episodes(task, seeds, make_skill, ec, g_stop, &std::cerr);
   } catch (const std::system_error& e) {
     throw InputError(what_of(e));
+  } catch (const std::invalid_argument& e) {
+    throw InputError(e.what());
   }
   const tasks::EvaluationSummary theirs = tasks::summarize(results);
   out << summary_line(name + " (" + o.external + ")", theirs) << "\n";

@@ -185,6 +185,24 @@ std::vector<tasks::EpisodeResult> run_external_episodes(
     return frames;
   };
 
+  // The episodes only mean the same thing on the same field: wait for the simulator's geometry
+  // (sent about once a second) and refuse another field.
+  for (const double until = steady_now() + config.geometry_timeout; !vision.geometry() && steady_now() < until && !stop.load();) {
+    (void)wait_frames(0.05);
+  }
+  if (const auto& g = vision.geometry()) {
+    const sim::FieldParams& f = model.field;
+    if (std::abs(g->field_length - f.length) > 0.01 || std::abs(g->field_width - f.width) > 0.01 ||
+        std::abs(g->goal_width - f.goal_width) > 0.01) {
+      throw std::invalid_argument(fmt::format(
+          "the simulator at {} plays on a {:.2f} x {:.2f} m field with a {:.2f} m goal, the experiment on {:.2f} x {:.2f} m "
+          "with a {:.2f} m goal; start it with the experiment's field (sslrl sim-server --field thesis for Experiment 1)",
+          cc.simulator_control.to_string(), g->field_length, g->field_width, g->goal_width, f.length, f.width, f.goal_width));
+    }
+  } else if (status) {
+    *status << "no geometry received: the field is assumed to be the experiment's\n";
+  }
+
   for (std::size_t k = 0; k < seeds.size() && !stop.load(); ++k) {
     const tasks::ShootState start = task.reset(seeds[k]);
     const sim::RobotState& agent = start.world.robots[tasks::ShootTask::kAgent];

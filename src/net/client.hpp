@@ -109,10 +109,12 @@ PlayResult play(const PlayConfig& config, const std::function<Skill(const sim::M
 // Experiment episodes in an external simulator: for each seed, teleport to the task's start
 // state, play `make_skill` until the outcome is clear from vision, and judge it as the task
 // does (goal, missed, ball lost, timeout; a push cannot be told from a kick by vision and is
-// judged by where the ball goes).
+// judged by where the ball goes). Throws std::invalid_argument if the simulator's geometry
+// shows another field than the task's, std::runtime_error if vision stops.
 struct ExternalEvalConfig {
   ClientConfig client;
   double settle_timeout = 2.0;           // wall s for a teleport to show in vision
+  double geometry_timeout = 2.5;         // wall s to wait for geometry before the first episode
   double kick_detect_speed = 1.0;        // m/s: a faster ball has been kicked
   std::string log_path;                  // SSL log of the vision received; empty: none
 };

@@ -10,6 +10,7 @@ sslrl_add_test_suite(app_tests
     scene_test.cpp
     sim_command_test.cpp
     trajectory_json_test.cpp
+    net_commands_test.cpp
   LIBS sslrl_app_lib)
 # main_test.cpp runs the real binary as a subprocess; scene tests read the shipped example.
 target_compile_definitions(app_tests PRIVATE

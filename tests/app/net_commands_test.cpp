@@ -1,0 +1,332 @@
+// sslrl sim-server, play, eval --external and replay as separate processes talking UDP over
+// the loopback interface only, on free ports, each process bounded in time and always killed.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <random>
+#include <regex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "net/codec.hpp"
+#include "net/ssl_log.hpp"
+#include "net/udp.hpp"
+#include "test_util.hpp"
+
+namespace sslrl::app {
+namespace {
+
+using namespace std::chrono_literals;
+
+// A child process running sslrl with stdout and stderr in files; killed when destroyed.
+class Process {
+ public:
+  Process(const testing::ScratchDir& dir, const std::string& name, const std::vector<std::string>& args)
+      : out_(dir.file(name + ".out")), err_(dir.file(name + ".err")) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      std::freopen(out_.c_str(), "w", stdout);
+      std::freopen(err_.c_str(), "w", stderr);
+      std::vector<char*> argv;
+      std::string bin = SSLRL_BINARY;
+      argv.push_back(bin.data());
+      std::vector<std::string> copy = args;
+      for (std::string& a : copy) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(bin.c_str(), argv.data());
+      _exit(127);
+    }
+  }
+  ~Process() {
+    if (pid_ > 0 && !exited_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+
+  // Exit code, or nullopt if still running after `timeout` (then the test kills it).
+  std::optional<int> wait(std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return std::nullopt;
+  }
+  void terminate() { kill(pid_, SIGTERM); }
+  std::string out() const { return testing::read_file(out_); }
+  std::string err() const { return testing::read_file(err_); }
+  // Waits until stdout has a line matching `re`; returns its first capture groups.
+  std::optional<std::smatch> wait_for_line(const std::regex& re, std::chrono::milliseconds timeout) {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      text_ = out();
+      std::smatch m;
+      if (std::regex_search(text_, m, re)) return m;
+      std::this_thread::sleep_for(20ms);
+    }
+    return std::nullopt;
+  }
+
+ private:
+  std::string out_, err_, text_;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+};
+
+std::uint16_t free_udp_port() { return net::UdpSocket::bind({net::kLoopback, 0}).local_port(); }
+
+struct Server {
+  std::unique_ptr<Process> process;
+  int control = 0, blue = 0, yellow = 0, grsim = 0;
+  std::uint16_t vision = 0;
+};
+
+// Starts sslrl sim-server on loopback with every port free; vision unicast to a free port.
+Server start_server(const testing::ScratchDir& dir, std::vector<std::string> extra) {
+  Server s;
+  s.vision = free_udp_port();
+  std::vector<std::string> args = {"sim-server", "--localhost", "--vision-address", "127.0.0.1:" + std::to_string(s.vision),
+                                   "--control-port", "0", "--blue-port", "0", "--yellow-port", "0", "--grsim-port", "0"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  s.process = std::make_unique<Process>(dir, "server", args);
+  const auto m = s.process->wait_for_line(std::regex(R"(ports: control=(\d+) blue=(\d+) yellow=(\d+) grsim=(\d+))"), 10s);
+  if (m) {
+    s.control = std::stoi((*m)[1]);
+    s.blue = std::stoi((*m)[2]);
+    s.yellow = std::stoi((*m)[3]);
+    s.grsim = std::stoi((*m)[4]);
+  }
+  return s;
+}
+
+std::string vision_arg(const Server& s) { return "127.0.0.1:" + std::to_string(s.vision); }
+std::string port_arg(int port) { return "127.0.0.1:" + std::to_string(port); }
+
+// "malformed 3" -> 3 from the server's counters line.
+long counter(const std::string& out, const std::string& name) {
+  std::smatch m;
+  if (!std::regex_search(out, m, std::regex(name + R"( (\d+))"))) return -1;
+  return std::stol(m[1]);
+}
+
+TEST(NetCommands, HandcodedShooterScoresThroughTheUdpPath) {
+  testing::ScratchDir dir;
+  Server server = start_server(dir, {"--field", "div_b", "--blue", "1", "--yellow", "0", "--ball", "2.5,0.3",
+                                     "--speed", "4", "--duration", "120"});
+  ASSERT_GT(server.blue, 0) << server.process->out() << server.process->err();
+  Process play(dir, "play", {"play", "--skill", "handcoded-shoot", "--vision", vision_arg(server), "--control",
+                             port_arg(server.blue), "--until-goal", "--duration", "60"});
+  const auto rc = play.wait(70s);
+  ASSERT_TRUE(rc) << "play did not finish";
+  EXPECT_EQ(*rc, 0) << play.out() << play.err();
+  EXPECT_NE(play.out().find("goal after"), std::string::npos) << play.out();
+  server.process->terminate();
+  ASSERT_EQ(server.process->wait(10s), 0) << server.process->err();
+  const std::string out = server.process->out();
+  EXPECT_GT(counter(out, "robot commands"), 10) << out;
+  EXPECT_EQ(counter(out, "malformed"), 0) << out;
+}
+
+TEST(NetCommands, HandcodedShooterScoresThroughTheGrsimPort) {
+  testing::ScratchDir dir;
+  Server server = start_server(dir, {"--blue", "1", "--yellow", "0", "--ball", "2.5,-0.3", "--speed", "4", "--duration", "120"});
+  ASSERT_GT(server.grsim, 0) << server.process->err();
+  Process play(dir, "play", {"play", "--protocol", "grsim", "--vision", vision_arg(server), "--control",
+                             port_arg(server.grsim), "--until-goal", "--duration", "60"});
+  const auto rc = play.wait(70s);
+  ASSERT_TRUE(rc);
+  EXPECT_EQ(*rc, 0) << play.out() << play.err();
+  server.process->terminate();
+  ASSERT_EQ(server.process->wait(10s), 0);
+  EXPECT_GT(counter(server.process->out(), "grSim packets"), 10) << server.process->out();
+}
+
+TEST(NetCommands, SuccessRateOverUdpMatchesInProcessWithinTheInterval) {
+  testing::ScratchDir dir;
+  // Experiment 1 plays on the thesis field; 10x real time keeps the 50 episodes short.
+  Server server = start_server(dir, {"--field", "thesis", "--blue", "1", "--yellow", "0", "--speed", "10", "--duration", "3000"});
+  ASSERT_GT(server.control, 0) << server.process->err();
+  const std::string json = dir.file("external.json");
+  Process eval(dir, "eval", {"eval", SSLRL_EXP1_CONFIG, "--policy", "handcoded", "--episodes", "50", "--external",
+                             port_arg(server.control), "--control", port_arg(server.blue), "--vision", vision_arg(server),
+                             "--json", json});
+  const auto rc = eval.wait(150s);
+  ASSERT_TRUE(rc) << "eval did not finish";
+  ASSERT_EQ(*rc, 0) << eval.out() << eval.err();
+  const auto j = nlohmann::json::parse(testing::read_file(json));
+  const double ours = j["sslrl"]["success_rate"];
+  const double theirs = j["external"]["success_rate"];
+  EXPECT_EQ(j["external"]["episodes"], 50);
+  EXPECT_GE(ours, j["external"]["ci95"][0].get<double>()) << eval.out();
+  EXPECT_LE(ours, j["external"]["ci95"][1].get<double>()) << eval.out();
+  EXPECT_GE(theirs, j["sslrl"]["ci95"][0].get<double>()) << eval.out();
+  EXPECT_LE(theirs, j["sslrl"]["ci95"][1].get<double>()) << eval.out();
+  EXPECT_TRUE(j["agree"].get<bool>());
+  server.process->terminate();
+  EXPECT_EQ(server.process->wait(10s), 0);
+  EXPECT_EQ(counter(server.process->out(), "simulator commands") >= 50, true) << server.process->out();
+}
+
+TEST(NetCommands, ExternalEvalRefusesASimulatorOnAnotherField) {
+  testing::ScratchDir dir;
+  Server server = start_server(dir, {"--field", "div_b", "--blue", "1", "--yellow", "0", "--speed", "4", "--duration", "60"});
+  ASSERT_GT(server.control, 0);
+  Process eval(dir, "eval", {"eval", "--policy", "handcoded", "--episodes", "2", "--external", port_arg(server.control),
+                             "--control", port_arg(server.blue), "--vision", vision_arg(server)});
+  const auto rc = eval.wait(30s);
+  ASSERT_TRUE(rc);
+  EXPECT_EQ(*rc, 2);
+  EXPECT_NE(eval.err().find("--field thesis"), std::string::npos) << eval.err();
+}
+
+// Sends a datagram and waits for the server's answer on the same socket.
+std::optional<std::string> exchange(const net::UdpSocket& s, int port, const std::string& bytes) {
+  s.send_to({net::kLoopback, static_cast<std::uint16_t>(port)}, bytes);
+  const net::UdpSocket* socks[] = {&s};
+  if (!net::wait_readable(socks, 5.0)) return std::nullopt;
+  std::vector<char> buf(net::kMaxMessageBytes + 1);
+  const auto d = s.receive(buf);
+  if (!d) return std::nullopt;
+  return std::string(buf.data(), d->size);
+}
+
+TEST(NetCommands, MalformedPacketsAreCountedAndTheServerKeepsAnswering) {
+  testing::ScratchDir dir;
+  Server server = start_server(dir, {"--blue", "2", "--yellow", "2", "--speed", "2", "--duration", "600"});
+  ASSERT_GT(server.control, 0);
+  net::UdpSocket s = net::UdpSocket::bind({net::kLoopback, 0});
+  auto to = [](int port) { return net::Endpoint{net::kLoopback, static_cast<std::uint16_t>(port)}; };
+
+  net::RobotControl rc;
+  net::WireRobotCommand w;
+  w.id = 1;
+  w.move = net::MoveKind::local;
+  w.velocity = {1.0, 0.0};
+  rc.commands.push_back(w);
+  const std::string good = net::encode(rc);
+  net::GrsimPacket g;
+  g.commands = net::GrsimCommands{1.0, false, {}};
+  const std::string huge(60000, '\x0a');
+  std::mt19937 rng(5);
+  std::string noise(300, '\0');
+  for (char& c : noise) c = static_cast<char>(rng());
+
+  int expect_malformed = 0;
+  s.send_to(to(server.blue), std::string_view(good).substr(0, good.size() - 1)), ++expect_malformed;  // truncated
+  s.send_to(to(server.yellow), net::encode(g)), ++expect_malformed;                                  // wrong type
+  s.send_to(to(server.grsim), noise), ++expect_malformed;                                            // noise
+  s.send_to(to(server.control), std::string("\x0a\x05\x0a\x03", 4)), ++expect_malformed;            // cut inside a field
+  s.send_to(to(server.control), huge);                                                                // oversized
+  s.send_to(to(server.blue), huge);
+
+  // Still alive: a teleport gets its (empty) answer, a geometry change its error.
+  net::SimulatorCommand tele;
+  net::SimulatorControl ctl;
+  ctl.ball = net::TeleportBall{1.0, 0.5, std::nullopt, 0.0, 0.0, std::nullopt};
+  tele.control = ctl;
+  const auto answer = exchange(s, server.control, net::encode(tele));
+  ASSERT_TRUE(answer) << "no answer from the control port";
+  const auto resp = net::decode_simulator_response(*answer);
+  ASSERT_TRUE(resp);
+  EXPECT_TRUE(resp->errors.empty());
+  net::SimulatorCommand cfg;
+  cfg.config = net::SimulatorConfig{};
+  cfg.config->geometry = net::FieldGeometry{};
+  const auto refused = net::decode_simulator_response(exchange(s, server.control, net::encode(cfg)).value_or(""));
+  ASSERT_TRUE(refused);
+  ASSERT_EQ(refused->errors.size(), 1u);
+  EXPECT_EQ(refused->errors[0].code, "UNSUPPORTED_GEOMETRY_CHANGE");
+  // Wheel velocities: unsupported, with the capability named.
+  net::RobotControl wheels;
+  net::WireRobotCommand wc;
+  wc.id = 0;
+  wc.move = net::MoveKind::wheel;
+  wheels.commands.push_back(wc);
+  const auto wr = net::decode_robot_control_response(exchange(s, server.blue, net::encode(wheels)).value_or(""));
+  ASSERT_TRUE(wr);
+  ASSERT_EQ(wr->errors.size(), 1u);
+  EXPECT_EQ(wr->errors[0].unsupported, net::Capability::wheel_velocity);
+  ASSERT_EQ(wr->feedback.size(), 1u);
+
+  server.process->terminate();
+  ASSERT_EQ(server.process->wait(10s), 0) << server.process->err();
+  const std::string out = server.process->out();
+  EXPECT_EQ(counter(out, "malformed"), expect_malformed) << out;
+  EXPECT_EQ(counter(out, "oversized"), 2) << out;
+}
+
+TEST(NetCommands, ServerLogReadsBackAndReplaysAsVision) {
+  testing::ScratchDir dir;
+  const std::string log = dir.file("server.log");
+  Server server = start_server(dir, {"--blue", "3", "--yellow", "3", "--speed", "10", "--duration", "2", "--log", log});
+  ASSERT_GT(server.control, 0);
+  ASSERT_EQ(server.process->wait(30s), 0) << server.process->err();
+  const long sent = counter(server.process->out(), "vision packets");
+  const net::LogContents c = net::read_log(log);
+  ASSERT_EQ(static_cast<long>(c.records.size()), sent);
+  EXPECT_FALSE(c.truncated);
+  int detections = 0, geometries = 0;
+  for (const net::LogRecord& r : c.records) {
+    EXPECT_EQ(r.type, 4);
+    const auto p = net::decode_vision(r.message);
+    ASSERT_TRUE(p);
+    if (p->detection) {
+      ++detections;
+      EXPECT_EQ(p->detection->robots.size(), 6u);
+    }
+    geometries += p->geometry ? 1 : 0;
+  }
+  EXPECT_EQ(detections, 121);  // frame 0 and 120 steps of 2 s
+  EXPECT_EQ(geometries, 3);    // at 0, 1 and 2 s
+
+  net::UdpSocket rx = net::UdpSocket::bind({net::kLoopback, 0});
+  Process replay(dir, "replay", {"replay", log, "--vision", port_arg(rx.local_port()), "--speed", "20"});
+  ASSERT_EQ(replay.wait(30s), 0) << replay.err();
+  EXPECT_NE(replay.out().find(std::to_string(sent) + " records"), std::string::npos) << replay.out();
+  std::vector<char> buf(net::kMaxMessageBytes + 1);
+  std::vector<std::string> got;
+  while (auto d = rx.receive(buf)) got.emplace_back(buf.data(), d->size);
+  ASSERT_EQ(got.size(), c.records.size());
+  for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i], c.records[i].message);
+}
+
+TEST(NetCommands, BadAddressesAndFilesAreOneLineErrorsWithExitCode2) {
+  testing::ScratchDir dir;
+  const std::vector<std::vector<std::string>> cases = {
+      {"play", "--vision", "nowhere:1"},
+      {"play", "--control", "1.2.3:4"},
+      {"sim-server", "--vision-address", "224.5.23.2"},
+      {"sim-server", "--field", "moon"},
+      {"replay", dir.file("missing.log")},
+      {"eval", "--policy", "handcoded", "--external", "300.0.0.1:5"},
+  };
+  for (const auto& args : cases) {
+    Process p(dir, "bad", args);
+    const auto rc = p.wait(10s);
+    ASSERT_TRUE(rc) << args[0];
+    EXPECT_EQ(*rc, 2) << args[0] << " " << args[1];
+    const std::string err = p.err();
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
+}
+
+}  // namespace
+}  // namespace sslrl::app
