@@ -10,6 +10,7 @@ option(SSLRL_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(SSLRL_BUILD_BENCHMARKS "Build the standalone Google Benchmark executable" ${PROJECT_IS_TOP_LEVEL})
 option(SSLRL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(SSLRL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(SSLRL_FUZZ "Build the libFuzzer targets of the net/ decoders (clang)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

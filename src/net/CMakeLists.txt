@@ -49,3 +49,8 @@ target_include_directories(sslrl_net PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # Private: the generated types never reach a target that links sslrl::net.
 target_link_libraries(sslrl_net PUBLIC sslrl::sim sslrl::tasks sslrl::skills
   PRIVATE sslrl_net_proto sslrl::options fmt::fmt)
+# Under SSLRL_FUZZ the decoders and the generated parsers carry libFuzzer's coverage hooks.
+if(SSLRL_FUZZ)
+  target_compile_options(sslrl_net PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(sslrl_net_proto PRIVATE -fsanitize=fuzzer-no-link)
+endif()

@@ -318,6 +318,14 @@ TEST(NetCommands, BadAddressesAndFilesAreOneLineErrorsWithExitCode2) {
       {"replay", dir.file("missing.log")},
       {"eval", "--policy", "handcoded", "--external", "300.0.0.1:5"},
   };
+  // A port that is taken: the one a socket of this test holds.
+  net::UdpSocket taken = net::UdpSocket::bind({net::kLoopback, 0});
+  {
+    Process p(dir, "taken", {"sim-server", "--localhost", "--control-port", std::to_string(taken.local_port()),
+                             "--blue-port", "0", "--yellow-port", "0", "--grsim-port", "0", "--duration", "1"});
+    ASSERT_EQ(p.wait(10s), 2) << p.out();
+    EXPECT_NE(p.err().find("cannot bind"), std::string::npos) << p.err();
+  }
   for (const auto& args : cases) {
     Process p(dir, "bad", args);
     const auto rc = p.wait(10s);
