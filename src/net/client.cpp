@@ -96,7 +96,7 @@ void CommandSender::teleport(const Endpoint& control, const SimulatorControl& c)
                           t.id, t.team == sim::Team::yellow, t.present});
   }
   p.replacement = rep;
-  socket_.send_to(to_, encode(p));
+  socket_.send_to(control, encode(p));  // grSim takes replacements on its command port
 }
 
 std::vector<SimulatorError> CommandSender::drain_responses() {
@@ -180,10 +180,7 @@ std::vector<tasks::EpisodeResult> run_external_episodes(
   std::vector<tasks::EpisodeResult> results;
   const double episode_limit = tc.max_decisions * tc.decision_steps * model.timing.dt;  // s, the task's n_max
 
-  auto wait_frames = [&](double timeout) {
-    const auto frames = vision.poll(timeout);
-    return frames;
-  };
+  auto wait_frames = [&](double timeout) { return vision.poll(timeout); };
 
   // The episodes only mean the same thing on the same field: wait for the simulator's geometry
   // (sent about once a second) and refuse another field.

@@ -159,6 +159,32 @@ TEST(NetCommands, HandcodedShooterScoresThroughTheGrsimPort) {
   EXPECT_GT(counter(server.process->out(), "grSim packets"), 10) << server.process->out();
 }
 
+TEST(NetCommands, LearnedModelPlaysThroughTheUdpPath) {
+  testing::ScratchDir dir;
+  // A briefly trained model: this checks the client path (state from the tracker, the task's
+  // actions held for decision_steps frames), not the skill's quality.
+  Process train(dir, "train", {"train", SSLRL_EXP1_CONFIG, "--episodes", "100", "--out", dir.file("run"), "--quiet",
+                               "--no-baseline", "--threads", "2"});
+  ASSERT_EQ(train.wait(120s), 0) << train.err();
+  Server server = start_server(dir, {"--field", "thesis", "--blue", "1", "--yellow", "0", "--ball", "1.5,0", "--speed", "4",
+                                     "--duration", "120"});
+  ASSERT_GT(server.blue, 0);
+  Process play(dir, "play", {"play", "--skill", dir.file("run/model.sslrl"), "--config", SSLRL_EXP1_CONFIG, "--field", "thesis",
+                             "--vision", vision_arg(server), "--control", port_arg(server.blue), "--duration", "1.5"});
+  ASSERT_EQ(play.wait(30s), 0) << play.out() << play.err();
+  std::smatch m;
+  const std::string out = play.out();
+  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(commands sent (\d+))"))) << out;
+  EXPECT_GT(std::stoi(m[1]), 30) << out;  // 1.5 s at 4x real time is 360 frames
+  server.process->terminate();
+  ASSERT_EQ(server.process->wait(10s), 0);
+  EXPECT_GT(counter(server.process->out(), "robot commands"), 30);
+  // A damaged model file is bad input.
+  testing::write_file(dir.file("bad.sslrl"), "not a model");
+  Process bad(dir, "bad", {"play", "--skill", dir.file("bad.sslrl")});
+  EXPECT_EQ(bad.wait(10s), 2) << bad.err();
+}
+
 TEST(NetCommands, SuccessRateOverUdpMatchesInProcessWithinTheInterval) {
   testing::ScratchDir dir;
   // Experiment 1 plays on the thesis field; 10x real time keeps the 50 episodes short.
