@@ -3,6 +3,7 @@ sslrl_add_test_suite(net_tests
     bridge_test.cpp
     codec_test.cpp
     convert_test.cpp
+    sim_server_test.cpp
     ssl_log_test.cpp
     tracker_test.cpp
     udp_test.cpp

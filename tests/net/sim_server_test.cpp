@@ -1,0 +1,184 @@
+// SimServer in this process, on loopback and free ports, run in a thread at 20x real time:
+// what a client sees of it through vision after its commands and teleports.
+#include "net/sim_server.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+
+#include "net/bridge.hpp"
+#include "net/codec.hpp"
+
+namespace sslrl::net {
+namespace {
+
+class RunningServer {
+ public:
+  explicit RunningServer(int blue, int yellow) : vision_rx_(UdpSocket::bind({kLoopback, 0})) {
+    SimServerConfig c;
+    c.blue = blue;
+    c.yellow = yellow;
+    c.speed = 20.0;
+    c.duration = 120.0;
+    c.vision = {kLoopback, vision_rx_.local_port()};
+    c.bind_address = kLoopback;
+    c.control_port = c.blue_port = c.yellow_port = c.grsim_port = 0;
+    server_ = std::make_unique<SimServer>(c);
+    thread_ = std::thread([this] { server_->run(stop_, nullptr); });
+  }
+  ~RunningServer() {
+    stop_.store(true);
+    thread_.join();
+  }
+  SimServer& server() { return *server_; }
+  Endpoint at(std::uint16_t port) const { return {kLoopback, port}; }
+
+  // The next detection frame (skipping geometry), waiting at most 2 s.
+  std::optional<DetectionFrame> next_frame() {
+    std::vector<char> buf(kMaxMessageBytes + 1);
+    const UdpSocket* s[] = {&vision_rx_};
+    for (int i = 0; i < 100; ++i) {
+      if (!wait_readable(s, 2.0)) return std::nullopt;
+      while (auto d = vision_rx_.receive(buf)) {
+        auto p = decode_vision(Bytes(buf.data(), d->size));
+        if (p && p->detection) return p->detection;
+      }
+    }
+    return std::nullopt;
+  }
+  // Skips the frames already queued (sent before whatever the test did last) and returns the
+  // frame `seconds` of simulated time (60 frames per second) after the next one.
+  std::optional<DetectionFrame> frame_after(double seconds) {
+    std::vector<char> buf(kMaxMessageBytes + 1);
+    while (vision_rx_.receive(buf)) {
+    }
+    std::optional<DetectionFrame> f = next_frame();
+    if (!f) return f;
+    const std::uint32_t until = f->frame_number + static_cast<std::uint32_t>(seconds * 60.0);
+    while (f && f->frame_number < until) f = next_frame();
+    return f;
+  }
+
+ private:
+  UdpSocket vision_rx_;
+  std::unique_ptr<SimServer> server_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+const DetectedRobot* find(const DetectionFrame& f, sim::Team team, int id) {
+  for (const DetectedRobot& r : f.robots) {
+    if (r.team == team && r.id == id) return &r;
+  }
+  return nullptr;
+}
+
+TEST(SimServer, RobotFollowsCommandsAndStopsWhenTheyStop) {
+  RunningServer rs(1, 0);
+  UdpSocket tx = UdpSocket::bind({kLoopback, 0});
+  const auto f0 = rs.frame_after(0.0);
+  ASSERT_TRUE(f0);
+  const DetectedRobot* r0 = find(*f0, sim::Team::blue, 0);
+  ASSERT_TRUE(r0);
+  const sim::Vec2 start = r0->pos;
+  RobotControl rc;
+  WireRobotCommand w;
+  w.id = 0;
+  w.move = MoveKind::global;
+  w.velocity = {1.0, 0.0};
+  rc.commands.push_back(w);
+  tx.send_to(rs.at(rs.server().blue_port()), encode(rc));  // one command, then silence
+  const auto f1 = rs.frame_after(0.5);
+  ASSERT_TRUE(f1);
+  const sim::Vec2 p1 = find(*f1, sim::Team::blue, 0)->pos;
+  // It moved in +x while the command lasted (0.1 s at up to 1 m/s, under 4 m/s^2)...
+  EXPECT_GT(p1.x - start.x, 0.01);
+  EXPECT_LT(p1.x - start.x, 0.15);
+  // ...and then stopped: no motion over the next half second.
+  const auto f2 = rs.frame_after(0.5);
+  ASSERT_TRUE(f2);
+  EXPECT_NEAR(find(*f2, sim::Team::blue, 0)->pos.x, p1.x, 1e-6);
+}
+
+TEST(SimServer, TeleportsShowInVisionAndRemovedRobotsDisappear) {
+  RunningServer rs(2, 1);
+  UdpSocket tx = UdpSocket::bind({kLoopback, 0});
+  SimulatorCommand cmd;
+  SimulatorControl ctl;
+  ctl.ball = TeleportBall{-1.0, 1.0, std::nullopt, 0.0, 0.0, std::nullopt};
+  TeleportRobot move;
+  move.team = sim::Team::yellow;
+  move.id = 0;
+  move.x = 2.0;
+  move.y = -1.0;
+  move.orientation = 0.5;
+  TeleportRobot remove;
+  remove.id = 1;
+  remove.present = false;
+  TeleportRobot add;
+  add.team = sim::Team::yellow;
+  add.id = 5;
+  add.x = 1.0;
+  add.y = 1.0;
+  add.present = true;
+  ctl.robots = {move, remove, add};
+  cmd.control = ctl;
+  tx.send_to(rs.at(rs.server().control_port()), encode(cmd));
+  // The answer comes back to the sender, without errors.
+  const UdpSocket* s[] = {&tx};
+  ASSERT_TRUE(wait_readable(s, 2.0));
+  std::vector<char> buf(kMaxMessageBytes + 1);
+  const auto d = tx.receive(buf);
+  ASSERT_TRUE(d);
+  const auto resp = decode_simulator_response(Bytes(buf.data(), d->size));
+  ASSERT_TRUE(resp);
+  EXPECT_TRUE(resp->errors.empty()) << resp->errors[0].message;
+  const auto f = rs.frame_after(0.1);
+  ASSERT_TRUE(f);
+  EXPECT_NEAR(f->balls[0].pos.x, -1.0, 1e-3);
+  const DetectedRobot* y0 = find(*f, sim::Team::yellow, 0);
+  ASSERT_TRUE(y0);
+  EXPECT_NEAR(y0->pos.x, 2.0, 1e-3);
+  EXPECT_NEAR(y0->orientation, 0.5, 1e-3);
+  EXPECT_FALSE(find(*f, sim::Team::blue, 1));
+  EXPECT_TRUE(find(*f, sim::Team::blue, 0));
+  EXPECT_TRUE(find(*f, sim::Team::yellow, 5));
+}
+
+TEST(SimServer, UnsupportedRequestsGetTheirErrors) {
+  RunningServer rs(1, 0);
+  UdpSocket tx = UdpSocket::bind({kLoopback, 0});
+  SimulatorCommand cmd;
+  SimulatorControl ctl;
+  ctl.simulation_speed = 1000.0;
+  TeleportRobot ghost;
+  ghost.id = 9;  // not on the field, no `present`
+  ghost.x = 0.0;
+  ghost.y = 0.0;
+  TeleportRobot outside;
+  outside.id = 0;
+  outside.x = 50.0;
+  ctl.robots = {ghost, outside};
+  ctl.ball = TeleportBall{0.0, 0.0, 0.1, std::nullopt, std::nullopt, std::nullopt};
+  cmd.control = ctl;
+  SimulatorConfig cfg;
+  cfg.robot_specs = 1;
+  cfg.realism = true;
+  cmd.config = cfg;
+  tx.send_to(rs.at(rs.server().control_port()), encode(cmd));
+  const UdpSocket* s[] = {&tx};
+  ASSERT_TRUE(wait_readable(s, 2.0));
+  std::vector<char> buf(kMaxMessageBytes + 1);
+  const auto d = tx.receive(buf);
+  ASSERT_TRUE(d);
+  const auto resp = decode_simulator_response(Bytes(buf.data(), d->size));
+  ASSERT_TRUE(resp);
+  std::vector<std::string> codes;
+  for (const SimulatorError& e : resp->errors) codes.push_back(e.code);
+  EXPECT_EQ(codes, (std::vector<std::string>{error_code::kUnknownRobot, error_code::kOutsideField, error_code::kBallHeight,
+                                             error_code::kSpeed, error_code::kRobotSpecs, error_code::kRealism}));
+}
+
+}  // namespace
+}  // namespace sslrl::net
