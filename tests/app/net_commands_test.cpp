@@ -193,7 +193,7 @@ TEST(NetCommands, SuccessRateOverUdpMatchesInProcessWithinTheInterval) {
   const std::string json = dir.file("external.json");
   Process eval(dir, "eval", {"eval", SSLRL_EXP1_CONFIG, "--policy", "handcoded", "--episodes", "50", "--external",
                              port_arg(server.control), "--control", port_arg(server.blue), "--vision", vision_arg(server),
-                             "--json", json});
+                             "--json", json, "--log", dir.file("received.log")});
   const auto rc = eval.wait(150s);
   ASSERT_TRUE(rc) << "eval did not finish";
   ASSERT_EQ(*rc, 0) << eval.out() << eval.err();
@@ -206,6 +206,10 @@ TEST(NetCommands, SuccessRateOverUdpMatchesInProcessWithinTheInterval) {
   EXPECT_GE(theirs, j["sslrl"]["ci95"][0].get<double>()) << eval.out();
   EXPECT_LE(theirs, j["sslrl"]["ci95"][1].get<double>()) << eval.out();
   EXPECT_TRUE(j["agree"].get<bool>());
+  // The vision the eval received, as an SSL log: one record per packet, each a wrapper packet.
+  const net::LogContents received = net::read_log(dir.file("received.log"));
+  EXPECT_GT(received.records.size(), 50u * 60u);  // well over a second of frames per episode
+  EXPECT_TRUE(net::decode_vision(received.records.front().message));
   server.process->terminate();
   EXPECT_EQ(server.process->wait(10s), 0);
   EXPECT_EQ(counter(server.process->out(), "simulator commands") >= 50, true) << server.process->out();
