@@ -145,6 +145,27 @@ TEST(NetCommands, HandcodedShooterScoresThroughTheUdpPath) {
   EXPECT_EQ(counter(out, "malformed"), 0) << out;
 }
 
+TEST(NetCommands, VisionOverMulticastOnLoopbackReachesPlay) {
+  testing::ScratchDir dir;
+  const std::uint16_t port = free_udp_port();
+  const std::string group = "224.5.23.2:" + std::to_string(port);
+  try {
+    net::UdpSocket probe = net::UdpSocket::multicast_receiver({0xE0051702, port}, net::kLoopback);
+  } catch (const std::system_error& e) {
+    GTEST_SKIP() << "no multicast on loopback here: " << e.what();
+  }
+  Process server(dir, "server", {"sim-server", "--localhost", "--vision-address", group, "--control-port", "0", "--blue-port",
+                                 "0", "--yellow-port", "0", "--grsim-port", "0", "--blue", "1", "--yellow", "0", "--ball",
+                                 "2.0,0", "--speed", "4", "--duration", "120"});
+  const auto m = server.wait_for_line(std::regex(R"(blue=(\d+))"), 10s);
+  ASSERT_TRUE(m) << server.err();
+  Process play(dir, "play", {"play", "--vision", group, "--vision-interface", "127.0.0.1", "--control",
+                             port_arg(std::stoi((*m)[1])), "--until-goal", "--duration", "60"});
+  ASSERT_EQ(play.wait(70s), 0) << play.out() << play.err();
+  server.terminate();
+  EXPECT_EQ(server.wait(10s), 0);
+}
+
 TEST(NetCommands, HandcodedShooterScoresThroughTheGrsimPort) {
   testing::ScratchDir dir;
   Server server = start_server(dir, {"--blue", "1", "--yellow", "0", "--ball", "2.5,-0.3", "--speed", "4", "--duration", "120"});
