@@ -19,6 +19,7 @@ FieldGeometry geometry_of(const sim::Model& m) {
   g.goal_width = m.field.goal_width;
   g.goal_depth = m.field.goal_depth;
   g.boundary_width = m.field.boundary_width;
+  g.boundary_width_goal_line = m.field.goal_boundary_width;
   g.penalty_area_depth = m.field.defense_area_depth;
   g.penalty_area_width = m.field.defense_area_width;
   g.center_circle_radius = m.field.center_circle_radius;
@@ -40,7 +41,7 @@ sim::FieldParams field_from_geometry(const FieldGeometry& g, sim::FieldParams f)
   f.goal_width = g.goal_width;
   f.goal_depth = g.goal_depth;
   f.boundary_width = g.boundary_width;
-  f.goal_boundary_width = g.boundary_width;
+  f.goal_boundary_width = g.boundary_width_goal_line > 0 ? g.boundary_width_goal_line : g.boundary_width;
   if (g.penalty_area_depth > 0) f.defense_area_depth = g.penalty_area_depth;
   if (g.penalty_area_width > 0) f.defense_area_width = g.penalty_area_width;
   if (g.center_circle_radius > 0) f.center_circle_radius = g.center_circle_radius;

@@ -103,6 +103,9 @@ proto::SSL_GeometryData to_proto(const FieldGeometry& g) {
   f->set_goal_width(mm_int(g.goal_width));
   f->set_goal_depth(mm_int(g.goal_depth));
   f->set_boundary_width(mm_int(g.boundary_width));
+  if (mm_int(g.boundary_width_goal_line) != mm_int(g.boundary_width)) {
+    f->set_boundary_width_goal_line(mm_int(g.boundary_width_goal_line));
+  }
   f->set_penalty_area_depth(mm_int(g.penalty_area_depth));
   f->set_penalty_area_width(mm_int(g.penalty_area_width));
   f->set_center_circle_radius(mm_int(g.center_circle_radius));
@@ -156,6 +159,7 @@ FieldGeometry from_proto(const proto::SSL_GeometryData& p) {
   g.goal_width = metres_int(f.goal_width());
   g.goal_depth = metres_int(f.goal_depth());
   g.boundary_width = metres_int(f.boundary_width());
+  g.boundary_width_goal_line = f.has_boundary_width_goal_line() ? metres_int(f.boundary_width_goal_line()) : g.boundary_width;
   g.penalty_area_depth = metres_int(f.penalty_area_depth());
   g.penalty_area_width = metres_int(f.penalty_area_width());
   g.center_circle_radius = metres_int(f.center_circle_radius());

@@ -42,7 +42,7 @@ struct DetectionFrame {
   double t_sent = 0.0;         // s, unix time the frame left the vision system
   std::uint32_t camera_id = 0;
   std::vector<DetectedBall> balls;
-  std::vector<DetectedRobot> robots;  // blue and yellow
+  std::vector<DetectedRobot> robots;  // blue, then yellow (the wire keeps the teams apart)
   friend bool operator==(const DetectionFrame&, const DetectionFrame&) = default;
 };
 
@@ -59,7 +59,8 @@ struct FieldGeometry {
   double field_width = 0.0;
   double goal_width = 0.0;
   double goal_depth = 0.0;
-  double boundary_width = 0.0;
+  double boundary_width = 0.0;           // touch line to wall
+  double boundary_width_goal_line = 0.0; // goal line to wall (sent only when it differs)
   double penalty_area_depth = 0.0;
   double penalty_area_width = 0.0;
   double center_circle_radius = 0.0;

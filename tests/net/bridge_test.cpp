@@ -27,6 +27,10 @@ TEST(Bridge, GeometryCarriesTheModelsField) {
   EXPECT_DOUBLE_EQ(back.length, m.field.length);
   EXPECT_DOUBLE_EQ(back.width, m.field.width);
   EXPECT_DOUBLE_EQ(back.defense_area_width, m.field.defense_area_width);
+  const sim::Model a = sim::make_model(sim::FieldPreset::div_a);
+  const sim::FieldParams back_a = field_from_geometry(geometry_of(a), sim::FieldParams{});
+  EXPECT_DOUBLE_EQ(back_a.goal_boundary_width, a.field.goal_boundary_width);
+  EXPECT_DOUBLE_EQ(back_a.boundary_width, a.field.boundary_width);
 }
 
 TEST(Bridge, DetectionShowsEveryRobotWithTeamAndId) {

@@ -83,6 +83,7 @@ FieldGeometry sample_geometry() {
   g.goal_width = 1.0;
   g.goal_depth = 0.18;
   g.boundary_width = 0.3;
+  g.boundary_width_goal_line = 0.6;
   g.penalty_area_depth = 1.0;
   g.penalty_area_width = 2.0;
   g.center_circle_radius = 0.5;
@@ -102,6 +103,7 @@ TEST(GeometryConversion, RoundTripsWithMarkingsGenerated) {
   const proto::SSL_GeometryData p = to_proto(g);
   EXPECT_EQ(p.field().field_length(), 9000);
   EXPECT_EQ(p.field().goal_width(), 1000);
+  EXPECT_EQ(p.field().boundary_width_goal_line(), 600);
   EXPECT_EQ(p.field().field_lines_size(), 12);
   EXPECT_EQ(p.field().field_arcs(0).type(), proto::CenterCircle);
   EXPECT_DOUBLE_EQ(p.models().straight_two_phase().acc_roll(), -0.49);
