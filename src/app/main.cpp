@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return run_sim(sim_options, std::cout);
     if (bench->parsed()) return run_bench(bench_options, std::cout);
     if (train->parsed()) return run_train(train_options, std::cout);
+    if (eval->parsed()) check_external_eval_options(*eval, external_options);
     if (eval->parsed() && external_options.active()) return run_external_eval(eval_options, external_options, std::cout);
     if (eval->parsed()) return run_eval(eval_options, std::cout);
     if (sim_server->parsed()) return run_sim_server(sim_server_options, std::cout);

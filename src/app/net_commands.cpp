@@ -170,6 +170,13 @@ void add_external_eval_options(CLI::App& eval, ExternalEvalOptions& o) {
   eval.add_option("--log", o.log, "With --external: write the vision received to this SSL log file");
 }
 
+void check_external_eval_options(const CLI::App& eval, const ExternalEvalOptions& o) {
+  if (o.active()) return;
+  for (const char* name : {"--vision", "--vision-interface", "--control", "--protocol", "--log"}) {
+    if (eval.count(name) > 0) throw InputError(fmt::format("eval: {} only applies with --external ADDR", name));
+  }
+}
+
 int run_sim_server(const SimServerOptions& o, std::ostream& out) {
   net::SimServerConfig c;
   const sim::FieldPreset preset = field_option(o.field);

@@ -71,6 +71,8 @@ CLI::App* add_play_command(CLI::App& app, PlayOptions& options);
 CLI::App* add_replay_command(CLI::App& app, ReplayOptions& options);
 // Adds --external, --vision, --vision-interface, --control, --protocol and --log to `eval`.
 void add_external_eval_options(CLI::App& eval, ExternalEvalOptions& options);
+// Refuses (InputError) those options when --external is not given.
+void check_external_eval_options(const CLI::App& eval, const ExternalEvalOptions& options);
 
 int run_sim_server(const SimServerOptions& options, std::ostream& out);
 int run_play(const PlayOptions& options, std::ostream& out);

@@ -368,6 +368,7 @@ TEST(NetCommands, BadAddressesAndFilesAreOneLineErrorsWithExitCode2) {
       {"sim-server", "--field", "moon"},
       {"replay", dir.file("missing.log")},
       {"eval", "--policy", "handcoded", "--external", "300.0.0.1:5"},
+      {"eval", "--policy", "handcoded", "--vision", "127.0.0.1:5"},  // --vision without --external
   };
   // A port that is taken: the one a socket of this test holds.
   net::UdpSocket taken = net::UdpSocket::bind({net::kLoopback, 0});
