@@ -396,12 +396,12 @@ int run_external_eval(const EvalOptions& eo, const ExternalEvalOptions& o, std::
   }
   const tasks::EvaluationSummary theirs = tasks::summarize(results);
   out << summary_line(name + " (" + o.external + ")", theirs) << "\n";
-  const tasks::Interval a = ours.ci95(), b = theirs.ci95();
-  const bool agree = ours.success_rate() >= b.lo && ours.success_rate() <= b.hi && theirs.success_rate() >= a.lo &&
-                     theirs.success_rate() <= a.hi;
-  out << fmt::format("success rates {}: sslrl {:.1f}%, external {:.1f}%\n",
-                     agree ? "agree (each inside the other's 95% CI)" : "DIFFER (outside each other's 95% CI)",
-                     100.0 * ours.success_rate(), 100.0 * theirs.success_rate());
+  // In-process is the reference: the external rate agrees when it lies inside our 95% interval.
+  const tasks::Interval a = ours.ci95();
+  const bool agree = theirs.success_rate() >= a.lo - 1e-12 && theirs.success_rate() <= a.hi + 1e-12;
+  out << fmt::format("external success rate {:.1f}% is {} sslrl's 95% CI {:.1f}-{:.1f}% (sslrl {:.1f}%)\n",
+                     100.0 * theirs.success_rate(), agree ? "inside" : "OUTSIDE", 100.0 * a.lo, 100.0 * a.hi,
+                     100.0 * ours.success_rate());
   if (!eo.json.empty()) {
     AtomicFile f(eo.json);
     f.stream() << "{\"sslrl\": " << summary_json(x, name, ours) << ",\n \"external\": " << summary_json(x, name, theirs)

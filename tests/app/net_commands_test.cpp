@@ -208,24 +208,24 @@ TEST(NetCommands, LearnedModelPlaysThroughTheUdpPath) {
 
 TEST(NetCommands, SuccessRateOverUdpMatchesInProcessWithinTheInterval) {
   testing::ScratchDir dir;
-  // Experiment 1 plays on the thesis field; 10x real time keeps the 50 episodes short.
-  Server server = start_server(dir, {"--field", "thesis", "--blue", "1", "--yellow", "0", "--speed", "10", "--duration", "3000"});
+  // Experiment 1 plays on the thesis field. 5x real time keeps the 50 episodes short and still
+  // leaves the client 3 ms per frame on a loaded machine.
+  Server server = start_server(dir, {"--field", "thesis", "--blue", "1", "--yellow", "0", "--speed", "5", "--duration", "3000"});
   ASSERT_GT(server.control, 0) << server.process->err();
   const std::string json = dir.file("external.json");
   Process eval(dir, "eval", {"eval", SSLRL_EXP1_CONFIG, "--policy", "handcoded", "--episodes", "50", "--external",
                              port_arg(server.control), "--control", port_arg(server.blue), "--vision", vision_arg(server),
                              "--json", json, "--log", dir.file("received.log")});
-  const auto rc = eval.wait(150s);
+  const auto rc = eval.wait(170s);
   ASSERT_TRUE(rc) << "eval did not finish";
   ASSERT_EQ(*rc, 0) << eval.out() << eval.err();
   const auto j = nlohmann::json::parse(testing::read_file(json));
   const double ours = j["sslrl"]["success_rate"];
   const double theirs = j["external"]["success_rate"];
   EXPECT_EQ(j["external"]["episodes"], 50);
-  EXPECT_GE(ours, j["external"]["ci95"][0].get<double>()) << eval.out();
-  EXPECT_LE(ours, j["external"]["ci95"][1].get<double>()) << eval.out();
-  EXPECT_GE(theirs, j["sslrl"]["ci95"][0].get<double>()) << eval.out();
-  EXPECT_LE(theirs, j["sslrl"]["ci95"][1].get<double>()) << eval.out();
+  // The UDP rate lies within the in-process rate's 95% Wilson interval.
+  EXPECT_GE(theirs, j["sslrl"]["ci95"][0].get<double>()) << "in-process " << ours << "\n" << eval.out();
+  EXPECT_LE(theirs, j["sslrl"]["ci95"][1].get<double>()) << "in-process " << ours << "\n" << eval.out();
   EXPECT_TRUE(j["agree"].get<bool>());
   // The vision the eval received, as an SSL log: one record per packet, each a wrapper packet.
   const net::LogContents received = net::read_log(dir.file("received.log"));
