@@ -14,7 +14,6 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
-#include <regex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -73,25 +72,38 @@ class Process {
   void terminate() { kill(pid_, SIGTERM); }
   std::string out() const { return testing::read_file(out_); }
   std::string err() const { return testing::read_file(err_); }
-  // Waits until stdout has a line matching `re`; returns its first capture groups.
-  std::optional<std::smatch> wait_for_line(const std::regex& re, std::chrono::milliseconds timeout) {
+  // Waits until stdout contains `needle` and a line end after it; returns all of stdout.
+  std::optional<std::string> wait_for_text(const std::string& needle, std::chrono::milliseconds timeout) {
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < until) {
-      text_ = out();
-      std::smatch m;
-      if (std::regex_search(text_, m, re)) return m;
+      const std::string text = out();
+      const std::size_t at = text.find(needle);
+      if (at != std::string::npos && text.find('\n', at) != std::string::npos) return text;
       std::this_thread::sleep_for(20ms);
     }
     return std::nullopt;
   }
 
  private:
-  std::string out_, err_, text_;
+  std::string out_, err_;
   pid_t pid_ = -1;
   bool exited_ = false;
 };
 
 std::uint16_t free_udp_port() { return net::UdpSocket::bind({net::kLoopback, 0}).local_port(); }
+
+// The integer after `key` and one ' ' or '=' in `text` ("malformed 3", "blue=10301"), or -1.
+// (No std::regex: GCC 12 warns inside it under the sanitizer build's -O2.)
+long number_after(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find(key);
+  if (at == std::string::npos) return -1;
+  std::size_t p = at + key.size();
+  if (p < text.size() && (text[p] == ' ' || text[p] == '=')) ++p;
+  long v = 0;
+  bool any = false;
+  for (; p < text.size() && text[p] >= '0' && text[p] <= '9'; ++p, any = true) v = 10 * v + (text[p] - '0');
+  return any ? v : -1;
+}
 
 struct Server {
   std::unique_ptr<Process> process;
@@ -107,12 +119,12 @@ Server start_server(const testing::ScratchDir& dir, std::vector<std::string> ext
                                    "--control-port", "0", "--blue-port", "0", "--yellow-port", "0", "--grsim-port", "0"};
   args.insert(args.end(), extra.begin(), extra.end());
   s.process = std::make_unique<Process>(dir, "server", args);
-  const auto m = s.process->wait_for_line(std::regex(R"(ports: control=(\d+) blue=(\d+) yellow=(\d+) grsim=(\d+))"), 10s);
-  if (m) {
-    s.control = std::stoi((*m)[1]);
-    s.blue = std::stoi((*m)[2]);
-    s.yellow = std::stoi((*m)[3]);
-    s.grsim = std::stoi((*m)[4]);
+  if (const auto text = s.process->wait_for_text("ports: control=", 10s)) {
+    const std::string ports = text->substr(text->find("ports: "));
+    s.control = static_cast<int>(number_after(ports, "control"));
+    s.blue = static_cast<int>(number_after(ports, "blue"));
+    s.yellow = static_cast<int>(number_after(ports, "yellow"));
+    s.grsim = static_cast<int>(number_after(ports, "grsim"));
   }
   return s;
 }
@@ -122,9 +134,8 @@ std::string port_arg(int port) { return "127.0.0.1:" + std::to_string(port); }
 
 // "malformed 3" -> 3 from the server's counters line.
 long counter(const std::string& out, const std::string& name) {
-  std::smatch m;
-  if (!std::regex_search(out, m, std::regex(name + R"( (\d+))"))) return -1;
-  return std::stol(m[1]);
+  const std::size_t at = out.find("counters: ");
+  return at == std::string::npos ? -1 : number_after(out.substr(at), name);
 }
 
 TEST(NetCommands, HandcodedShooterScoresThroughTheUdpPath) {
@@ -157,10 +168,11 @@ TEST(NetCommands, VisionOverMulticastOnLoopbackReachesPlay) {
   Process server(dir, "server", {"sim-server", "--localhost", "--vision-address", group, "--control-port", "0", "--blue-port",
                                  "0", "--yellow-port", "0", "--grsim-port", "0", "--blue", "1", "--yellow", "0", "--ball",
                                  "2.0,0", "--speed", "4", "--duration", "120"});
-  const auto m = server.wait_for_line(std::regex(R"(blue=(\d+))"), 10s);
-  ASSERT_TRUE(m) << server.err();
+  const auto text = server.wait_for_text("ports: control=", 10s);
+  ASSERT_TRUE(text) << server.err();
   Process play(dir, "play", {"play", "--vision", group, "--vision-interface", "127.0.0.1", "--control",
-                             port_arg(std::stoi((*m)[1])), "--until-goal", "--duration", "60"});
+                             port_arg(static_cast<int>(number_after(text->substr(text->find("ports: ")), "blue"))),
+                             "--until-goal", "--duration", "60"});
   ASSERT_EQ(play.wait(70s), 0) << play.out() << play.err();
   server.terminate();
   EXPECT_EQ(server.wait(10s), 0);
@@ -193,10 +205,8 @@ TEST(NetCommands, LearnedModelPlaysThroughTheUdpPath) {
   Process play(dir, "play", {"play", "--skill", dir.file("run/model.sslrl"), "--config", SSLRL_EXP1_CONFIG, "--field", "thesis",
                              "--vision", vision_arg(server), "--control", port_arg(server.blue), "--duration", "1.5"});
   ASSERT_EQ(play.wait(30s), 0) << play.out() << play.err();
-  std::smatch m;
   const std::string out = play.out();
-  ASSERT_TRUE(std::regex_search(out, m, std::regex(R"(commands sent (\d+))"))) << out;
-  EXPECT_GT(std::stoi(m[1]), 30) << out;  // 1.5 s at 4x real time is 360 frames
+  EXPECT_GT(number_after(out, "commands sent"), 30) << out;  // 1.5 s at 4x real time is 360 frames
   server.process->terminate();
   ASSERT_EQ(server.process->wait(10s), 0);
   EXPECT_GT(counter(server.process->out(), "robot commands"), 30);
