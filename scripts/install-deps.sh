@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcpp-httplib-dev     # web: the viewer's HTTP server (sslrl serve)
   chromium               # tests: the browser test drives it headless
+  libprotobuf-dev protobuf-compiler  # net: SSL wire formats
 )
 
 missing=()

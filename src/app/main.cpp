@@ -10,6 +10,7 @@
 
 #include "app/bench_command.hpp"
 #include "app/report_command.hpp"
+#include "app/net_commands.hpp"
 #include "app/scene.hpp"
 #include "app/serve_command.hpp"
 #include "app/sim_command.hpp"
@@ -60,6 +61,14 @@ int main(int argc, char** argv) {
   CLI::App* report = add_report_command(app, report_options);
   ServeOptions serve_options;
   CLI::App* serve = add_serve_command(app, serve_options);
+  SimServerOptions sim_server_options;
+  PlayOptions play_options;
+  ReplayOptions replay_options;
+  ExternalEvalOptions external_options;
+  CLI::App* sim_server = add_sim_server_command(app, sim_server_options);
+  CLI::App* play = add_play_command(app, play_options);
+  CLI::App* replay = add_replay_command(app, replay_options);
+  add_external_eval_options(*eval, external_options);
 
   try {
     app.parse(argc, argv);
@@ -79,9 +88,14 @@ int main(int argc, char** argv) {
     if (sim->parsed()) return run_sim(sim_options, std::cout);
     if (bench->parsed()) return run_bench(bench_options, std::cout);
     if (train->parsed()) return run_train(train_options, std::cout);
+    if (eval->parsed()) check_external_eval_options(*eval, external_options);
+    if (eval->parsed() && external_options.active()) return run_external_eval(eval_options, external_options, std::cout);
     if (eval->parsed()) return run_eval(eval_options, std::cout);
     if (report->parsed()) return run_report(report_options, std::cout);
     if (serve->parsed()) return run_serve(serve_options, std::cout);
+    if (sim_server->parsed()) return run_sim_server(sim_server_options, std::cout);
+    if (play->parsed()) return run_play(play_options, std::cout);
+    if (replay->parsed()) return run_replay(replay_options, std::cout);
   } catch (const InputError& e) {
     fmt::print(stderr, "sslrl: error: {}\n", e.what());
     return kExitBadInput;
