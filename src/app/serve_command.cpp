@@ -1,5 +1,7 @@
 #include "app/serve_command.hpp"
 
+#include "app/report_command.hpp"
+
 #include <fmt/format.h>
 #include <pthread.h>
 #include <signal.h>
@@ -64,6 +66,11 @@ int run_serve(const ServeOptions& o, std::ostream& out) {
   // Everything checked before anything starts.
   const ExperimentConfig base = default_experiment();
   std::vector<web::ViewerExperiment> experiments{viewer_experiment(base)};
+  // Every shipped experiment and variant (Experiment 1 is the default above).
+  for (const ReportEntry& e : select_experiments("")) {
+    const ExperimentConfig x = parse_experiment(e.text, fmt::format("experiments/{}.toml", e.stem), e.variant);
+    if (x.name != base.name) experiments.push_back(viewer_experiment(x));
+  }
   for (const std::string& file : o.experiments) experiments.push_back(viewer_experiment(load_experiment_file(file)));
   std::vector<web::LiveModel> models;
   if (!o.model.empty()) models.push_back({"learned", load_mlp(o.model, base.mlp, "--model")});

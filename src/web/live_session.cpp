@@ -81,7 +81,12 @@ void LiveSession::select_locked(std::size_t experiment, const std::string& polic
     p = std::make_unique<EpisodePolicy>(EpisodePolicy::random());
   } else {
     for (const LiveModel& m : models_) {
-      if (m.name == policy) p = std::make_unique<EpisodePolicy>(EpisodePolicy::learned(m.mlp, x.gamma));
+      if (m.name != policy) continue;
+      if (m.mlp.num_inputs() != task->num_features()) {
+        throw std::invalid_argument(fmt::format("the model '{}' takes {} state variables; {} has {}", policy,
+                                                m.mlp.num_inputs(), x.name, task->num_features()));
+      }
+      p = std::make_unique<EpisodePolicy>(EpisodePolicy::learned(m.mlp, x.gamma));
     }
   }
   if (!p) throw std::invalid_argument(fmt::format("unknown policy '{}'", policy));

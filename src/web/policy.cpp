@@ -19,7 +19,7 @@ rl::Transition EpisodePolicy::step(const tasks::ShootTask& task, tasks::ShootSta
                                    const tasks::FrameObserver& on_frame) {
   switch (kind_) {
     case Kind::handcoded:
-      return task.step_handcoded(s, skills::ShootParams{}, on_frame);
+      return task.step_handcoded(s, task.handcoded_params(), on_frame);
     case Kind::random: {
       const int a = static_cast<int>(s.world.rng.below(static_cast<std::uint64_t>(task.num_actions())));
       return task.step(s, a, on_frame);
