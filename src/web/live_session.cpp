@@ -82,9 +82,9 @@ void LiveSession::select_locked(std::size_t experiment, const std::string& polic
   } else {
     for (const LiveModel& m : models_) {
       if (m.name != policy) continue;
-      if (m.mlp.num_inputs() != task->num_features()) {
+      if (m.mlp->num_inputs() != task->num_features()) {
         throw std::invalid_argument(fmt::format("the model '{}' takes {} state variables; {} has {}", policy,
-                                                m.mlp.num_inputs(), x.name, task->num_features()));
+                                                m.mlp->num_inputs(), x.name, task->num_features()));
       }
       p = std::make_unique<EpisodePolicy>(EpisodePolicy::learned(m.mlp, x.gamma));
     }
