@@ -4,19 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include "wire_helpers.hpp"
+
 #include <random>
 
 namespace sslrl::net {
 namespace {
 
-WireRobotCommand wire(int id, MoveKind move, sim::Vec2 velocity = {}, double angular = 0.0) {
-  WireRobotCommand w;
-  w.id = id;
-  w.move = move;
-  w.velocity = velocity;
-  w.angular = angular;
-  return w;
-}
+using test_support::wire;
 
 RobotControl sample_control() {
   RobotControl c;
