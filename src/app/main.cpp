@@ -90,7 +90,10 @@ int main(int argc, char** argv) {
     if (train->parsed()) return run_train(train_options, std::cout);
     if (eval->parsed()) check_external_eval_options(*eval, external_options);
     if (eval->parsed() && external_options.active()) return run_external_eval(eval_options, external_options, std::cout);
-    if (eval->parsed()) return run_eval(eval_options, std::cout);
+    if (eval->parsed()) {
+      eval_options.log = external_options.log;  // without --external: log the in-process episodes
+      return run_eval(eval_options, std::cout);
+    }
     if (report->parsed()) return run_report(report_options, std::cout);
     if (serve->parsed()) return run_serve(serve_options, std::cout);
     if (sim_server->parsed()) return run_sim_server(sim_server_options, std::cout);

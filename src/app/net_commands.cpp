@@ -16,6 +16,7 @@
 #include "app/atomic_file.hpp"
 #include "app/option_values.hpp"
 #include "app/scene.hpp"
+#include "net/bridge.hpp"
 #include "net/client.hpp"
 #include "net/codec.hpp"
 #include "net/sim_server.hpp"
@@ -167,14 +168,59 @@ void add_external_eval_options(CLI::App& eval, ExternalEvalOptions& o) {
   eval.add_option("--control", o.control, "With --external: robot control address (default: the --external host, port 10301)");
   eval.add_option("--protocol", o.protocol, "With --external: simulation or grsim (teleports through grSim_Replacement)")
       ->check(CLI::IsMember({"simulation", "grsim"}));
-  eval.add_option("--log", o.log, "With --external: write the vision received to this SSL log file");
+  eval.add_option("--log", o.log,
+                  "Write the test episodes' vision as an SSL log file (with --external: the vision received)");
 }
 
 void check_external_eval_options(const CLI::App& eval, const ExternalEvalOptions& o) {
   if (o.active()) return;
-  for (const char* name : {"--vision", "--vision-interface", "--control", "--protocol", "--log"}) {
+  // --log alone logs the in-process episodes (run_eval).
+  for (const char* name : {"--vision", "--vision-interface", "--control", "--protocol"}) {
     if (eval.count(name) > 0) throw InputError(fmt::format("eval: {} only applies with --external ADDR", name));
   }
+}
+
+std::int64_t write_episode_log(const ExperimentConfig& x, const tasks::ShootTask& task,
+                               web::EpisodePolicy policy, int episodes, const std::string& path) {
+  net::LogWriter log(path);
+  const sim::Model& model = task.model();
+  const double dt = model.timing.dt;
+  const auto seeds = rl::test_episode_seeds(x.learner.test_seed, episodes);
+  const auto geometry_every = static_cast<std::uint64_t>(std::max(1.0, std::round(1.0 / dt)));
+  // Times from the epoch of the log's first packet; each episode starts 1 s after the last ended.
+  const double epoch = static_cast<double>(std::chrono::duration_cast<std::chrono::seconds>(
+                                               std::chrono::system_clock::now().time_since_epoch())
+                                               .count());
+  double episode_start = 0.0;
+  std::uint32_t frame_number = 0;
+  auto write = [&](const net::VisionPacket& p, double t) {
+    log.write({static_cast<std::int64_t>(std::llround((epoch + t) * 1e9)),
+               static_cast<std::int32_t>(net::LogMessageType::vision_2014), net::encode(p)});
+  };
+  for (int i = 0; i < episodes; ++i) {
+    tasks::ShootState s = task.reset(seeds[static_cast<std::size_t>(i)]);
+    const std::uint64_t first_step = s.world.step;
+    auto frame = [&](const sim::State& w) {
+      const double t = episode_start + static_cast<double>(w.step - first_step) * dt;
+      if ((w.step - first_step) % geometry_every == 0) {
+        net::VisionPacket g;
+        g.geometry = net::geometry_of(model);
+        write(g, t);
+      }
+      sim::State seen = w;  // detection draws the vision noise from its own copy
+      net::VisionPacket p;
+      p.detection = net::detect(model, seen, frame_number++, t, t);
+      write(p, t);
+    };
+    frame(s.world);
+    const tasks::FrameObserver observe = [&](const sim::State& w, const sim::StepEvents&) { frame(w); };
+    for (int k = 0; k <= task.config().max_decisions && s.outcome == tasks::kNone; ++k) {
+      policy.step(task, s, observe);
+    }
+    episode_start += static_cast<double>(s.world.step - first_step) * dt + 1.0;
+  }
+  log.flush();
+  return log.records();
 }
 
 int run_sim_server(const SimServerOptions& o, std::ostream& out) {

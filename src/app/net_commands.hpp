@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/train_command.hpp"
+#include "web/policy.hpp"
 
 namespace sslrl::app {
 
@@ -78,5 +79,13 @@ int run_sim_server(const SimServerOptions& options, std::ostream& out);
 int run_play(const PlayOptions& options, std::ostream& out);
 int run_replay(const ReplayOptions& options, std::ostream& out);
 int run_external_eval(const EvalOptions& eval, const ExternalEvalOptions& options, std::ostream& out);
+
+// `sslrl eval --log FILE` in process: plays the test episodes again with `policy` (the
+// simulation is deterministic, so the outcomes are the evaluation's) and writes what a vision
+// system would have sent, in the SSL log format: a detection frame per 60 Hz control step and
+// the geometry at each episode's start and every second, episodes one simulated second apart.
+// Returns the number of records written.
+std::int64_t write_episode_log(const ExperimentConfig& x, const tasks::ShootTask& task,
+                               web::EpisodePolicy policy, int episodes, const std::string& path);
 
 }  // namespace sslrl::app

@@ -11,6 +11,7 @@
 #include <ostream>
 
 #include "app/atomic_file.hpp"
+#include "app/net_commands.hpp"
 #include "app/record_episodes.hpp"
 #include "app/scene.hpp"
 #include "rl/model_file.hpp"
@@ -241,6 +242,9 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
     if (const std::string e = check_output_path(o.json); !e.empty()) throw InputError(fmt::format("--json: {}", e));
   }
   if (!o.record.empty()) prepare_record_dir(o.record);
+  if (!o.log.empty()) {
+    if (const std::string e = check_output_path(o.log); !e.empty()) throw InputError(fmt::format("--log: {}", e));
+  }
   const ExperimentConfig x = load_config(o.config, o.variant);
   const tasks::ShootTask task(x.task);
   const int episodes = o.episodes.value_or(x.test_episodes);
@@ -266,12 +270,18 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
       << x.learner.test_seed << "\n";
   out << summary_line(name, s, task.is_pass()) << "\n";
   if (!o.json.empty()) write_text_atomically(o.json, summary_json(x, name, s) + "\n");
+  auto make_policy = [&] {
+    return learned_mlp ? web::EpisodePolicy::learned(learned_mlp, x.learner.gamma)
+           : o.policy == "handcoded" ? web::EpisodePolicy::handcoded()
+                                     : web::EpisodePolicy::random();
+  };
   if (!o.record.empty()) {
-    web::EpisodePolicy policy = learned_mlp ? web::EpisodePolicy::learned(learned_mlp, x.learner.gamma)
-                                : o.policy == "handcoded" ? web::EpisodePolicy::handcoded()
-                                                          : web::EpisodePolicy::random();
-    const RecordSummary r = record_episodes(x, task, std::move(policy), name, episodes, o.record);
+    const RecordSummary r = record_episodes(x, task, make_policy(), name, episodes, o.record);
     out << "recorded " << r.episodes << " episodes (" << r.goals << " goals): " << r.index.string() << "\n";
+  }
+  if (!o.log.empty()) {
+    const std::int64_t records = write_episode_log(x, task, make_policy(), episodes, o.log);
+    out << "logged " << episodes << " episodes as " << records << " vision packets: " << o.log << "\n";
   }
   return 0;
 }

@@ -35,6 +35,7 @@ struct EvalOptions {
   std::optional<int> episodes; // default: the config's test_episodes
   std::string json;            // write the result here
   std::string record;          // write every test episode as a recording here (viewer replay)
+  std::string log;             // write every test episode's vision as an SSL log file here
   int threads = 0;
 };
 

@@ -13,6 +13,7 @@ sslrl_add_test_suite(app_tests
     shipped_experiments_test.cpp
     report_command_test.cpp
     record_episodes_test.cpp
+    episode_log_test.cpp
     net_commands_test.cpp
   LIBS sslrl_app_lib)
 # main_test.cpp runs the real binary as a subprocess; scene tests read the shipped example.
