@@ -50,6 +50,16 @@ if(SSLRL_CCACHE AND SSLRL_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
       ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} CCACHE_NOHASHDIR=1 ${SSLRL_CCACHE_PROGRAM})
 endif()
 
+# MPI for `mpirun sslrl train|report` (docs/scaling.md): ON when Debian's Open MPI is installed.
+# Only its C interface is used (from C++: the deprecated C++ bindings are skipped).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(SSLRL_MPI "Build with MPI (mpirun -np N sslrl train|report)" ${MPI_CXX_FOUND})
+if(SSLRL_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "SSLRL_MPI is ON but MPI was not found: run scripts/install-deps.sh (libopenmpi-dev), "
+                      "or configure with -DSSLRL_MPI=OFF")
+endif()
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -91,6 +101,7 @@ add_subdirectory(src/tasks)
 add_subdirectory(src/io)
 add_subdirectory(src/web)
 add_subdirectory(src/net)
+add_subdirectory(src/dist)
 add_subdirectory(bench)
 add_subdirectory(src/app)
 

@@ -98,6 +98,44 @@ void BM_Backprop_Exp1MinibatchEpoch(benchmark::State& state) {
 }
 BENCHMARK(BM_Backprop_Exp1MinibatchEpoch)->Arg(1)->Arg(2)->UseRealTime();
 
+// The same epoch for Q-learning's network, 12-40-125 (one output per action of the shoot
+// task), on replay samples as rl::QLearningAlgorithm stores them: the target and a mask of 1
+// on the action taken, 0 and 0 elsewhere. range(0) threads; range(1) = 0 for those one-hot
+// masks (rl::Backprop's one-hot path: only the taken output's row), 1 for the same masks with
+// a second 1 per row (not one-hot: the dense path over all 125 outputs, the cost of every
+// mask before the one-hot path existed).
+void BM_Backprop_QMinibatchEpoch(benchmark::State& state) {
+  constexpr int kRows = 4096, kActions = 125;
+  const MlpShape shape{.inputs = 12, .hidden = {40}, .outputs = kActions, .output = sslrl::rl::OutputActivation::kSigmoid};
+  Mlp m(shape, 1);
+  const RowMatrix x = random_rows(kRows, 12, 3);
+  RowMatrix t = RowMatrix::Zero(kRows, kActions), mask = RowMatrix::Zero(kRows, kActions);
+  sslrl::rl::Rng r(4);
+  const bool dense = state.range(1) != 0;
+  for (int i = 0; i < kRows; ++i) {
+    const int a = r.below(kActions);
+    t(i, a) = r.uniform();
+    mask(i, a) = 1.0;
+    if (dense) mask(i, (a + 1) % kActions) = 1.0;
+  }
+  const int threads = static_cast<int>(state.range(0));
+  sslrl::rl::ThreadPool pool(threads);
+  sslrl::rl::Backprop bp(shape);
+  bp.set_thread_pool(&pool);
+  sslrl::rl::Rng rng(5);
+  const sslrl::rl::BackpropConfig config{.mode = sslrl::rl::BackpropMode::kBatch, .minibatch = 256, .epochs = 1};
+  for (auto _ : state) benchmark::DoNotOptimize(bp.train(m, x, t, mask, config, 1e-3, rng));
+  state.SetItemsProcessed(state.iterations() * kRows);
+  state.counters["samples"] = rate(state.iterations() * kRows);
+}
+BENCHMARK(BM_Backprop_QMinibatchEpoch)
+    ->ArgNames({"threads", "dense"})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->UseRealTime();
+
 // One sequential epoch (thesis Algorithm 6) over the same 1000 samples: 1000 updates.
 void BM_MlpBackpropSequentialEpoch1000(benchmark::State& state) {
   const MlpShape shape = shape_8_20(static_cast<int>(state.range(0)));

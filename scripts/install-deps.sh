@@ -19,6 +19,7 @@ packages=(
   clang libclang-rt-dev  # tests: the fuzz pass (libFuzzer's runtime is in libclang-rt-dev,
                          # only a recommendation of clang, so --no-install-recommends skips it)
   zlib1g-dev             # net: gzip-compressed SSL logs
+  libopenmpi-dev openmpi-bin  # dist: mpirun -np N sslrl train|report (docs/scaling.md)
   pybind11-dev python3-dev python3-numpy  # python/: the module sslrl (docs/python.md)
   python3-pytest         # tests: the Python suite (python/tests, run by ctest)
   python3-torch          # examples/ppo_exp1.py and its test (a model-free agent in PyTorch)

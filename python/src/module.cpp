@@ -340,7 +340,7 @@ Summary evaluate_builtin(const Spec& spec, const std::string& policy, int episod
   } else {
     rl::LoadedModel m;
     try {
-      m = rl::load_model(policy, x.mlp);
+      m = app::load_skill_model(policy, x);
     } catch (const rl::ModelFileError& e) {
       throw std::invalid_argument(e.what());
     }

@@ -14,6 +14,7 @@ add_library(sslrl_app_lib STATIC
   world.cpp
   train_command.cpp
   report_command.cpp
+  seed_stats.cpp
   figures.cpp
   record_episodes.cpp
   serve_command.cpp
@@ -53,7 +54,7 @@ endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/app/shipped_experiments.inc
   CONTENT "@SSLRL_SHIPPED_TEXT@" @ONLY)
 target_link_libraries(sslrl_app_lib
-  PUBLIC sslrl::sim sslrl::tasks sslrl::rl sslrl::io sslrl::web sslrl::net CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC sslrl::sim sslrl::tasks sslrl::rl sslrl::io sslrl::web sslrl::net sslrl::dist CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE sslrl::options tomlplusplus::tomlplusplus)
 # Multi-config generators have no CMAKE_BUILD_TYPE; the generator expression covers both.
 target_compile_definitions(sslrl_app_lib PRIVATE

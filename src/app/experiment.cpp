@@ -433,9 +433,11 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
   {
     const Doc d = section(r, doc, "learning", kLearning, empty);
     if (auto n = d.node("algorithm")) {
-      if (r.string(*n, d.at("algorithm")) != "td_value_iteration") {
-        r.fail(*n, d.at("algorithm"), "unknown algorithm; allowed: td_value_iteration");
+      const std::string_view a = r.string(*n, d.at("algorithm"));
+      if (std::find(std::begin(kLearners), std::end(kLearners), a) == std::end(kLearners)) {
+        r.fail(*n, d.at("algorithm"), fmt::format("unknown algorithm; allowed: {}", fmt::join(kLearners, ", ")));
       }
+      x.algorithm = std::string(a);
     }
     d.number("gamma", l.gamma, 0.0, 1.0, "");
     d.number("epsilon_start", l.epsilon.start, 0.0, 1.0, "");
@@ -477,7 +479,7 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
     throw InputError(fmt::format("{}: {}", source, err));
   }
   x.mlp.inputs = tasks::ShootTask(x.task).num_features();
-  x.mlp.outputs = 1;
+  x.mlp.outputs = x.algorithm == "q_learning" ? tasks::ShootTask(x.task).num_actions() : 1;
   try {
     x.mlp.validate();
     l.validate();
@@ -485,6 +487,25 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
     throw InputError(fmt::format("{}: {}", source, e.what()));
   }
   return x;
+}
+
+void use_learner(ExperimentConfig& x, std::string_view algorithm) {
+  if (std::find(std::begin(kLearners), std::end(kLearners), algorithm) == std::end(kLearners)) {
+    throw InputError(fmt::format("unknown learner '{}'; allowed: {}", algorithm, fmt::join(kLearners, ", ")));
+  }
+  x.algorithm = std::string(algorithm);
+  x.mlp.outputs = algorithm == "q_learning" ? tasks::ShootTask(x.task).num_actions() : 1;
+}
+
+rl::LoadedModel load_skill_model(const std::string& path, const ExperimentConfig& x) {
+  return rl::load_model(path, skill_shapes(x));
+}
+
+std::array<rl::MlpShape, 2> skill_shapes(const ExperimentConfig& x) {
+  ExperimentConfig v = x, q = x;
+  use_learner(v, "td_value_iteration");
+  use_learner(q, "q_learning");
+  return {v.mlp, q.mlp};
 }
 
 std::string read_experiment_text(const std::string& path) {

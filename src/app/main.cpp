@@ -18,6 +18,7 @@
 #include "app/sim_command.hpp"
 #include "app/train_command.hpp"
 #include "app/version.hpp"
+#include "dist/cluster.hpp"
 
 namespace {
 
@@ -35,6 +36,37 @@ std::string command_path(const CLI::App& app) {
     path += " " + current->get_name();
   }
   return path;
+}
+
+}  // namespace
+
+namespace {
+
+// The MPI job of this process, or nullptr when it has none of several ranks (or cannot have:
+// a build without MPI started by mpirun).
+const sslrl::dist::Cluster* cluster_of_several() {
+  try {
+    const sslrl::dist::Cluster& c = sslrl::dist::Cluster::world();
+    return c.size() > 1 ? &c : nullptr;
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+std::string rank_prefix() {
+  const sslrl::dist::Cluster* c = cluster_of_several();
+  return c ? fmt::format("rank {} of {}: ", c->rank(), c->size()) : std::string();
+}
+
+// Prints the error; under mpirun it ends every rank (the others would wait for this one).
+int fail(int code, const std::string& message) {
+  fmt::print(stderr, "sslrl: {}{}\n", rank_prefix(), message);
+  if (const sslrl::dist::Cluster* c = cluster_of_several()) {
+    fmt::print(stderr, "sslrl: ending every rank of the job; rerun the same command (train: with --resume) to "
+                       "continue from the last checkpoints\n");
+    c->abort(code);
+  }
+  return code;
 }
 
 }  // namespace
@@ -102,15 +134,14 @@ int main(int argc, char** argv) {
     if (play->parsed()) return run_play(play_options, std::cout);
     if (replay->parsed()) return run_replay(replay_options, std::cout);
   } catch (const InputError& e) {
-    fmt::print(stderr, "sslrl: error: {}\n", e.what());
-    return kExitBadInput;
+    return fail(kExitBadInput, fmt::format("error: {}", e.what()));
   } catch (const Interrupted& e) {
     // Stopped by SIGINT/SIGTERM after saving: 128 + signal, as a shell reports a killed job.
-    fmt::print(stderr, "sslrl: {}\n", e.what());
+    // Under mpirun every rank stops after the same round, so none is left waiting.
+    fmt::print(stderr, "sslrl: {}{}\n", rank_prefix(), e.what());
     return e.exit_code();
   } catch (const std::exception& e) {
-    fmt::print(stderr, "sslrl: error: {}\n", e.what());
-    return kExitFailure;
+    return fail(kExitFailure, fmt::format("error: {}", e.what()));
   }
   return kExitFailure;
 }

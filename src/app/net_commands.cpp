@@ -400,7 +400,7 @@ int run_play(const PlayOptions& o, std::ostream& out) {
     const ExperimentConfig x = load_experiment(o.config);
     std::shared_ptr<rl::Mlp> mlp;
     try {
-      mlp = std::make_shared<rl::Mlp>(rl::load_model(o.skill, x.mlp).mlp);
+      mlp = std::make_shared<rl::Mlp>(load_skill_model(o.skill, x).mlp);
     } catch (const rl::ModelFileError& e) {
       throw InputError(e.what());
     }
@@ -579,7 +579,7 @@ int run_external_eval(const EvalOptions& eo, const ExternalEvalOptions& o, std::
   std::shared_ptr<rl::Mlp> mlp;
   if (!eo.model.empty()) {
     try {
-      mlp = std::make_shared<rl::Mlp>(rl::load_model(eo.model, x.mlp).mlp);
+      mlp = std::make_shared<rl::Mlp>(load_skill_model(eo.model, x).mlp);
     } catch (const rl::ModelFileError& e) {
       throw InputError(e.what());
     }

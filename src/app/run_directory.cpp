@@ -161,7 +161,7 @@ std::vector<std::string> remove_stale_temp_files(const fs::path& dir) {
 // ---- the run record ----
 
 nlohmann::json run_record_json(const RunRecord& r) {
-  return {{"metrics", r.metrics_rows}, {"seconds", r.seconds}, {"finished", r.finished}};
+  return {{"metrics", r.metrics_rows}, {"seconds", r.seconds}, {"cpu_seconds", r.cpu_seconds}, {"finished", r.finished}};
 }
 
 namespace {
@@ -235,8 +235,9 @@ Checkpoint load_checkpoint(const fs::path& model_path, const ExperimentConfig& x
         "after training diverged), not a checkpoint, so the run cannot continue exactly; train "
         "afresh (without --resume) or into another --out");
   }
-  if (m.info.algorithm != "td_value_iteration") {
-    bad("algorithm", fmt::format("'{}': sslrl train continues only td_value_iteration", m.info.algorithm));
+  if (m.info.algorithm != x.algorithm) {
+    bad("algorithm", fmt::format("'{}', but this run's learner is '{}': --resume continues only the same learner",
+                                 m.info.algorithm, x.algorithm));
   }
   const nlohmann::json& extra = m.info.extra;
   if (!extra.is_object()) bad("extra", "must be an object with experiment, variant and run");
@@ -296,7 +297,7 @@ Checkpoint load_checkpoint(const fs::path& model_path, const ExperimentConfig& x
   if (run_it == extra.end() || !run_it->is_object()) bad("extra.run", "missing or not an object");
   const nlohmann::json& run = *run_it;
   for (const auto& [key, value] : run.items()) {
-    if (key != "metrics" && key != "seconds" && key != "finished") {
+    if (key != "metrics" && key != "seconds" && key != "cpu_seconds" && key != "finished") {
       bad(fmt::format("extra.run.{}", key.size() > 40 ? key.substr(0, 40) : key), "is not known to this build");
     }
   }
@@ -307,6 +308,13 @@ Checkpoint load_checkpoint(const fs::path& model_path, const ExperimentConfig& x
                                          seconds == run.end() ? std::string("missing") : shown(*seconds)));
   }
   c.run.seconds = seconds->get<double>();
+  // Written since the report measures the learners' cost; older checkpoints have none (0).
+  if (const auto cpu = run.find("cpu_seconds"); cpu != run.end()) {
+    if (!cpu->is_number() || !(cpu->get<double>() >= 0.0) || !(cpu->get<double>() <= 1e9)) {
+      bad("extra.run.cpu_seconds", fmt::format("{}: must be a number of seconds in [0, 1e9]", shown(*cpu)));
+    }
+    c.run.cpu_seconds = cpu->get<double>();
+  }
   const auto finished = run.find("finished");
   if (finished == run.end() || !finished->is_boolean()) {
     bad("extra.run.finished", fmt::format("{}: must be true or false",

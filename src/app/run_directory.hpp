@@ -77,6 +77,7 @@ std::vector<std::string> remove_stale_temp_files(const std::filesystem::path& di
 struct RunRecord {
   std::vector<std::string> metrics_rows;  // metrics.csv's rows, without the newline
   double seconds = 0.0;                   // training wall time of all sessions so far, s
+  double cpu_seconds = 0.0;               // their CPU time (all threads), s
   bool finished = false;                  // trained, evaluated, eval.json written
 };
 nlohmann::json run_record_json(const RunRecord& r);

@@ -26,7 +26,8 @@ web::ViewerExperiment viewer_experiment(const ExperimentConfig& x) {
   v.task = x.task;
   v.gamma = x.learner.gamma;
   v.test_seed = x.learner.test_seed;
-  v.mlp = x.mlp;
+  const auto shapes = skill_shapes(x);
+  v.mlp_shapes.assign(shapes.begin(), shapes.end());
   return v;
 }
 
@@ -55,9 +56,9 @@ CLI::App* add_serve_command(CLI::App& app, ServeOptions& o) {
 
 namespace {
 
-std::shared_ptr<const rl::Mlp> load_mlp(const fs::path& path, const rl::MlpShape& shape, const char* option) {
+std::shared_ptr<const rl::Mlp> load_mlp(const fs::path& path, const ExperimentConfig& x, const char* option) {
   try {
-    return std::make_shared<const rl::Mlp>(rl::load_model(path, shape).mlp);
+    return std::make_shared<const rl::Mlp>(load_skill_model(path.string(), x).mlp);
   } catch (const rl::ModelFileError& e) {
     throw InputError(fmt::format("{}: {}", option, e.what()));
   }
@@ -84,7 +85,7 @@ int run_serve(const ServeOptions& o, std::ostream& out) {
     experiments.push_back(viewer_experiment(load_experiment_file(file, {}, &world)));
   }
   std::vector<web::LiveModel> models;
-  if (!o.model.empty()) models.push_back({"learned", load_mlp(o.model, base.mlp, "--model")});
+  if (!o.model.empty()) models.push_back({"learned", load_mlp(o.model, base, "--model")});
 
   web::ServerOptions options;
   options.host = o.host;
@@ -93,9 +94,11 @@ int run_serve(const ServeOptions& o, std::ostream& out) {
   if (!o.run.empty()) {
     require_directory(o.run, "--run");
     web::RunSource run{o.run, viewer_experiment(base)};
+    ExperimentConfig run_config = base;
     const fs::path config = fs::path(o.run) / "config.toml";
     if (fs::exists(config)) {
-      run.experiment = viewer_experiment(load_experiment_file(config.string(), {}, &world));
+      run_config = load_experiment_file(config.string(), {}, &world);
+      run.experiment = viewer_experiment(run_config);
       if (run.experiment.name == base.name) {
         run.experiment.name += " (run)";
       }
@@ -103,7 +106,7 @@ int run_serve(const ServeOptions& o, std::ostream& out) {
     }
     const fs::path model = fs::path(o.run) / "model.sslrl";
     if (fs::exists(model) && o.model.empty()) {
-      models.push_back({"learned", load_mlp(model, run.experiment.mlp, "--run")});
+      models.push_back({"learned", load_mlp(model, run_config, "--run")});
     }
     options.run = std::move(run);
   }

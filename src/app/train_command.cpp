@@ -12,15 +12,19 @@
 #include <limits>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <csignal>
 #include <ostream>
+#include <sstream>
 
 #include "app/atomic_file.hpp"
 #include "app/net_commands.hpp"
 #include "app/record_episodes.hpp"
 #include "app/run_directory.hpp"
 #include "app/scene.hpp"
+#include "common/bytes.hpp"
+#include "dist/cluster.hpp"
 #include "rl/model_file.hpp"
-#include "rl/td_value_iteration.hpp"
+#include "rl/learned_policy.hpp"
 
 namespace sslrl::app {
 
@@ -61,7 +65,7 @@ void write_text_atomically(const fs::path& path, std::string_view text) {
 rl::ModelInfo model_info(const ExperimentConfig& x, std::int64_t episodes, std::int64_t samples) {
   rl::ModelInfo info;
   info.feature_names = tasks::ShootTask(x.task).feature_names();
-  info.algorithm = "td_value_iteration";
+  info.algorithm = x.algorithm;
   info.training_config = x.learner;
   info.episodes = episodes;
   info.samples = samples;
@@ -108,6 +112,7 @@ std::string resume_command(const ExperimentConfig& x, const TrainOptions& o, con
   if (!x.source.empty() && x.source.front() != '<') cmd += " " + x.source;
   if (!x.variant.empty()) cmd += " --variant " + x.variant;
   cmd += " --out " + dir.string();
+  if (o.learner) cmd += " --learner " + *o.learner;
   if (o.seed) cmd += fmt::format(" --seed {}", *o.seed);
   if (o.episodes) cmd += fmt::format(" --episodes {}", *o.episodes);
   if (o.world != kDefaultWorld) cmd += " --world " + o.world;
@@ -192,37 +197,70 @@ std::string summary_json(const ExperimentConfig& x, std::string_view policy,
   return j.dump(2);
 }
 
+namespace {
+// The episodes of `seeds` with `make_stepper`'s policy; with a group of several ranks each
+// plays the seeds i with i % size == rank and rank 0 gets every result, in seed order (the
+// others: none).
+std::vector<tasks::EpisodeResult> play_episodes(const tasks::ShootTask& task, std::span<const std::uint64_t> seeds,
+                                                const std::function<tasks::Stepper()>& make_stepper,
+                                                rl::ThreadPool& pool, const Group* group) {
+  if (!group || group->size() == 1) return tasks::run_episodes(task, seeds, make_stepper, pool);
+  const auto size = static_cast<std::size_t>(group->size()), rank = static_cast<std::size_t>(group->rank());
+  std::vector<std::uint64_t> mine;
+  for (std::size_t i = rank; i < seeds.size(); i += size) mine.push_back(seeds[i]);
+  std::vector<tasks::EpisodeResult> own = tasks::run_episodes(task, mine, make_stepper, pool);
+  ByteWriter w;
+  w.put_span(std::span<const tasks::EpisodeResult>(own));
+  const auto all = group->gather_to_root(std::move(w.bytes()));
+  if (rank != 0) return {};
+  std::vector<std::vector<tasks::EpisodeResult>> by_rank(size);
+  by_rank[0] = std::move(own);
+  for (std::size_t r = 1; r < size; ++r) {
+    ByteReader in(all[r]);
+    by_rank[r] = in.get_vector<tasks::EpisodeResult>();
+  }
+  std::vector<tasks::EpisodeResult> out;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const auto& from = by_rank[i % size];
+    if (i / size >= from.size()) throw std::runtime_error("evaluation: a rank sent too few episodes");
+    out.push_back(from[i / size]);
+  }
+  return out;
+}
+}  // namespace
+
 tasks::EvaluationSummary evaluate_learned(const ExperimentConfig& x, const tasks::ShootTask& task,
-                                          const rl::Mlp& mlp, int episodes, int threads) {
+                                          const rl::Mlp& mlp, int episodes, int threads, const Group* group) {
   rl::ThreadPool pool(resolve_threads(threads));
   const auto seeds = rl::test_episode_seeds(x.learner.test_seed, episodes);
   const double gamma = x.learner.gamma;
-  auto results = tasks::run_episodes(task, seeds, [&]() -> tasks::Stepper {
-    auto policy = std::make_shared<rl::ValueGreedyPolicy<tasks::ShootTask>>(task, mlp, gamma);
+  auto results = play_episodes(task, seeds, [&]() -> tasks::Stepper {
+    auto policy = std::make_shared<rl::LearnedPolicy<tasks::ShootTask>>(task, mlp, gamma);
     return [&task, policy](tasks::ShootEpisode& e) { return task.step(e, (*policy)(task.view(e))); };
-  }, pool);
+  }, pool, group);
   return tasks::summarize(results);
 }
 
 namespace {
 tasks::EvaluationSummary evaluate_agent(const ExperimentConfig& x, const tasks::ShootTask& task, int episodes,
-                                        int threads, const skills::ShootParams& params, bool best_gap) {
+                                        int threads, const skills::ShootParams& params, bool best_gap,
+                                        const Group* group = nullptr) {
   rl::ThreadPool pool(resolve_threads(threads));
   const auto seeds = rl::test_episode_seeds(x.learner.test_seed, episodes);
-  auto results = tasks::run_episodes(task, seeds, [&]() -> tasks::Stepper {
+  auto results = play_episodes(task, seeds, [&]() -> tasks::Stepper {
     auto agent = std::make_shared<tasks::HandcodedAgent>(task, params, best_gap);
     return [&task, agent](tasks::ShootEpisode& e) {
       if (e.decisions() == 0) agent->reset();
       return task.step(e, *agent);
     };
-  }, pool);
+  }, pool, group);
   return tasks::summarize(results);
 }
 }  // namespace
 
 tasks::EvaluationSummary evaluate_handcoded(const ExperimentConfig& x, const tasks::ShootTask& task,
-                                            int episodes, int threads) {
-  return evaluate_agent(x, task, episodes, threads, task.config().handcoded, true);
+                                            int episodes, int threads, const Group* group) {
+  return evaluate_agent(x, task, episodes, threads, task.config().handcoded, true, group);
 }
 
 tasks::EvaluationSummary evaluate_handcoded_simple(const ExperimentConfig& x, const tasks::ShootTask& task,
@@ -258,6 +296,10 @@ CLI::App* add_train_command(CLI::App& app, TrainOptions& o) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--variant", o.variant, "A [variants.NAME] of the config (see its file)");
   cmd->add_option("--out", o.out, "Run directory (default: runs/<experiment name>)");
+  cmd->add_option("--learner", o.learner,
+                  "td_value_iteration (V(s) with a look-ahead, the thesis) or q_learning (Q(s, .), model-free); "
+                  "overrides [learning] algorithm")
+      ->check(CLI::IsMember({"td_value_iteration", "q_learning"}));
   cmd->add_option("--seed", o.seed, "Run seed (overrides [learning] seed)")
       ->check(unsigned_in(0, std::numeric_limits<std::uint64_t>::max()));
   cmd->add_option("--threads", o.threads, "Rollout threads; 0 = all cores (results do not depend on it)")
@@ -326,7 +368,7 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
   if (!o.model.empty()) {
     rl::LoadedModel m;
     try {
-      m = rl::load_model(o.model, x.mlp);
+      m = load_skill_model(o.model, x);
     } catch (const rl::ModelFileError& e) {
       throw InputError(e.what());
     }
@@ -360,6 +402,44 @@ int run_eval(const EvalOptions& o, std::ostream& out) {
   return 0;
 }
 
+namespace {
+
+// A rank other than 0 of `mpirun sslrl train`: it plays its share of every round's episodes
+// and of the evaluations; rank 0 holds the run directory, the replay window and the files.
+TrainResult train_as_worker(const ExperimentConfig& x, const TrainOptions& o, const Group& group) {
+  tasks::ShootTaskConfig training = x.task;
+  training.replan_steps = training.train_replan_steps;
+  const tasks::ShootTask task(training, /*randomize_worlds=*/true);
+  const auto run_with = [&](auto& learner) {
+    learner.set_group(&group);
+    const StopSignals stop;  // rank 0 decides when to stop; a signal here only waits for it
+    const rl::TrainReport report = learner.train();
+    if (report.stopped_early) {
+      throw Interrupted(StopSignals::signal_number() ? StopSignals::signal_number() : SIGTERM,
+                        fmt::format("rank {} stopped with rank 0", group.rank()));
+    }
+    for (const std::string& name : o.eval_worlds) {
+      const ExperimentConfig xw = in_world(x, load_world(name));
+      const tasks::ShootTask eval_task(xw.task);
+      (void)evaluate_learned(xw, eval_task, learner.mlp(), x.test_episodes, x.learner.threads, &group);
+      if (o.baseline) (void)evaluate_handcoded(xw, eval_task, x.test_episodes, x.learner.threads, &group);
+    }
+    TrainResult r;
+    r.episodes = learner.episodes_done();
+    r.mlp = learner.mlp();
+    return r;
+  };
+  rl::Mlp initial(x.mlp, x.mlp_seed);  // replaced by rank 0's network before the first round
+  if (x.algorithm == "q_learning") {
+    rl::QLearning<tasks::ShootTask> learner(task, x.learner, std::move(initial));
+    return run_with(learner);
+  }
+  rl::TdValueIteration<tasks::ShootTask> learner(task, x.learner, std::move(initial));
+  return run_with(learner);
+}
+
+}  // namespace
+
 int run_train(const TrainOptions& o, std::ostream& out) {
   // Every world is read before training starts, so a bad name costs nothing.
   for (const std::string& w : o.eval_worlds) {
@@ -371,14 +451,23 @@ int run_train(const TrainOptions& o, std::ostream& out) {
       throw InputError(m);
     }
   }
-  train_and_evaluate(load_config(o.config, o.variant, load_world(o.world)), o, out);
+  TrainOptions with_ranks = o;
+  with_ranks.group = &dist::Cluster::world();
+  if (with_ranks.group->rank() != 0) with_ranks.quiet = true;
+  std::ostringstream silent;
+  // Rank 0 speaks for the job.
+  train_and_evaluate(load_config(o.config, o.variant, load_world(o.world)), with_ranks,
+                     with_ranks.group->rank() == 0 ? out : silent);
   return 0;
 }
 
 TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::ostream& out) {
   if (o.seed) x.learner.seed = *o.seed;
   if (o.episodes) x.learner.max_episodes = *o.episodes;
+  if (o.learner) use_learner(x, *o.learner);
   x.learner.threads = resolve_threads(o.threads);
+  const Group* group = o.group && o.group->size() > 1 ? o.group : nullptr;
+  if (group && group->rank() != 0) return train_as_worker(x, o, *group);
   const fs::path dir = o.out.empty() ? fs::path("runs") / x.name : fs::path(o.out);
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -432,19 +521,21 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
       << (start_episode > 0 ? fmt::format(", resuming after episode {}", start_episode) : "")
       << "\n" << std::flush;
 
-  rl::TdValueIteration<tasks::ShootTask> learner(task, x.learner, std::move(initial),
-                                                 rl::TdValueIterationAlgorithm<tasks::ShootTask>{},
-                                                 start_episode);
-  if (resumed) learner.import_state(resumed->state);
-  const StopSignals stop;
-  ProgressBar bar(!o.quiet);
-  const auto t0 = std::chrono::steady_clock::now();
-  const double seconds_before = run.seconds;
-  auto seconds = [&] {
-    return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // The same run for either learner (their Learner types differ only in the algorithm).
+  const auto run_with = [&](auto& learner) -> TrainResult {
+    learner.set_group(group);
+    if (resumed) learner.import_state(resumed->state);
+    const StopSignals stop;
+    ProgressBar bar(!o.quiet);
+    const auto t0 = std::chrono::steady_clock::now();
+    const double seconds_before = run.seconds;
+    auto seconds = [&] {
+      return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
+  const double cpu_before = run.cpu_seconds - learner.cpu_seconds();
   auto checkpoint = [&](const rl::Mlp& mlp) {
     run.seconds = seconds();
+    run.cpu_seconds = cpu_before + learner.cpu_seconds();
     rl::save_model(model_path, mlp, checkpoint_info(x, learner.export_state(), run));
   };
   std::int64_t last_checkpoint = start_episode;
@@ -487,6 +578,7 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
     throw interrupted(fmt::format("after episode {} of {}", learner.episodes_done(), x.learner.max_episodes));
   }
   const double train_seconds = seconds();
+  const double train_cpu_seconds = cpu_before + learner.cpu_seconds();
   write_text_atomically(dir / kWeightsFile,
                         rl::weights_markdown(learner.mlp(), model_info(x, learner.episodes_done(),
                                                                        learner.samples_collected())));
@@ -506,12 +598,12 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
     const tasks::ShootTask eval_task(xw.task);
     WorldResult wr;
     wr.world = xw.world;
-    wr.learned = evaluate_learned(xw, eval_task, learner.mlp(), x.test_episodes, x.learner.threads);
+    wr.learned = evaluate_learned(xw, eval_task, learner.mlp(), x.test_episodes, x.learner.threads, group);
     out << fmt::format("{:<10} ", xw.world) << summary_line("learned", wr.learned, task.is_pass()) << "\n";
     nlohmann::json w = {{"learned", nlohmann::json::parse(summary_json(xw, "learned", wr.learned))}};
     if (o.baseline) {
       stop_if_requested();
-      wr.handcoded = evaluate_handcoded(xw, eval_task, x.test_episodes, x.learner.threads);
+      wr.handcoded = evaluate_handcoded(xw, eval_task, x.test_episodes, x.learner.threads, group);
       out << fmt::format("{:<10} ", xw.world) << summary_line("handcoded", *wr.handcoded, task.is_pass()) << "\n";
       w["handcoded"] = nlohmann::json::parse(summary_json(xw, "handcoded", *wr.handcoded));
     }
@@ -523,6 +615,9 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
                                {"training", {{"episodes", learner.episodes_done()},
                                              {"samples", learner.samples_collected()},
                                              {"seconds", train_seconds},
+                                             {"cpu_seconds", train_cpu_seconds},
+                                             {"algorithm", x.algorithm},
+                                             {"seed", x.learner.seed},
                                              {"threads", x.learner.threads},
                                              {"world", x.world},
                                              {"randomized", randomized_keys(x.task)}}}};
@@ -530,6 +625,7 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
   // Finished: a later --resume refuses (nothing is left to do) unless the budget grows.
   run.finished = true;
   run.seconds = train_seconds;
+  run.cpu_seconds = train_cpu_seconds;
   rl::save_model(model_path, learner.mlp(), checkpoint_info(x, learner.export_state(), run));
   out << "report: " << (dir / kEvalFile).string() << ", learning curve " << metrics_path.string()
       << ", model " << model_path.string() << "\n";
@@ -537,7 +633,16 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
   result.samples = learner.samples_collected();
   result.seconds = train_seconds;
   result.mlp = learner.mlp();
+  result.cpu_seconds = run.cpu_seconds;
+  result.predictions = x.algorithm == "q_learning" ? 0 : result.samples * task.num_actions();
   return result;
+  };
+  if (x.algorithm == "q_learning") {
+    rl::QLearning<tasks::ShootTask> learner(task, x.learner, std::move(initial), {}, start_episode);
+    return run_with(learner);
+  }
+  rl::TdValueIteration<tasks::ShootTask> learner(task, x.learner, std::move(initial), {}, start_episode);
+  return run_with(learner);
 }
 
 }  // namespace sslrl::app

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/experiment.hpp"
+#include "common/group.hpp"
 #include "rl/mlp.hpp"
 #include "tasks/evaluation.hpp"
 
@@ -20,6 +21,7 @@ struct TrainOptions {
   std::string variant;         // [variants.NAME] of the config; empty: none
   std::string out;             // run directory; empty: runs/<experiment name>
   std::optional<std::uint64_t> seed;
+  std::optional<std::string> learner;  // override of [learning] algorithm
   int threads = 0;             // 0: all cores
   bool resume = false;
   std::optional<std::int64_t> episodes;  // override of [learning] episodes
@@ -27,6 +29,9 @@ struct TrainOptions {
   bool quiet = false;          // no progress bar
   std::string world{kDefaultWorld};  // the world trained in (then randomised per [randomize])
   std::vector<std::string> eval_worlds{"ideal", "realistic"};  // the final evaluations
+  // The ranks sharing this run (mpirun): rank 0 trains and writes, the others play their
+  // share of the rollouts and evaluations (rl::Learner::set_group). nullptr: this process.
+  const Group* group = nullptr;
 };
 
 struct EvalOptions {
@@ -53,6 +58,8 @@ struct TrainResult {
   std::int64_t episodes = 0;
   std::int64_t samples = 0;
   double seconds = 0.0;        // training wall time
+  double cpu_seconds = 0.0;    // training CPU time, all threads
+  std::int64_t predictions = 0;  // steps of the agent's model in the look-ahead (0 for Q-learning)
   rl::Mlp mlp;                 // the final model
 };
 
@@ -68,10 +75,13 @@ int run_train(const TrainOptions& options, std::ostream& out);
 int run_eval(const EvalOptions& options, std::ostream& out);
 
 // Policies on the experiment's test episodes.
+// With a group of several ranks, each plays its share and rank 0 gets the summary (the
+// others: an empty one).
 tasks::EvaluationSummary evaluate_learned(const ExperimentConfig& x, const tasks::ShootTask& task,
-                                          const rl::Mlp& mlp, int episodes, int threads);
+                                          const rl::Mlp& mlp, int episodes, int threads,
+                                          const Group* group = nullptr);
 tasks::EvaluationSummary evaluate_handcoded(const ExperimentConfig& x, const tasks::ShootTask& task,
-                                            int episodes, int threads);
+                                            int episodes, int threads, const Group* group = nullptr);
 tasks::EvaluationSummary evaluate_random(const ExperimentConfig& x, const tasks::ShootTask& task,
                                          int episodes, int threads);
 // The first hand-coded baseline (5 m/s, no hysteresis, aiming at the task's target).

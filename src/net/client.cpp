@@ -12,7 +12,7 @@
 #include "net/bridge.hpp"
 #include "net/codec.hpp"
 #include "perception/vision_link.hpp"
-#include "rl/td_value_iteration.hpp"
+#include "rl/learned_policy.hpp"
 #include "skills/goalkeeper.hpp"
 
 namespace sslrl::net {
@@ -190,7 +190,7 @@ std::vector<SimulatorError> CommandSender::drain_responses() {
 Skill learned_skill(std::shared_ptr<const tasks::ShootTask> task, std::shared_ptr<const rl::Mlp> mlp, double gamma) {
   struct Held {
     Held(const tasks::ShootTask& t, const rl::Mlp& m, double g) : policy(t, m, g) {}
-    rl::ValueGreedyPolicy<tasks::ShootTask> policy;
+    rl::LearnedPolicy<tasks::ShootTask> policy;
     sim::RobotCommand command;
     double next = -std::numeric_limits<double>::infinity();
     double start = 0.0;

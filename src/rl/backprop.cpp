@@ -3,10 +3,64 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <stdexcept>
 
+#include "rl/fast_exp.hpp"
+
 namespace sslrl::rl {
+
+namespace {
+
+// True if every row of `mask` has exactly one nonzero entry and it is 1.0 (a row of zeros, a
+// 0.5, two 1s or a NaN anywhere: false; a -0.0 counts as 0); then action[i] is the column of
+// row i's 1 and taken[i] its target. `columns` is 0, 1, ..., cols - 1. Three of Eigen's
+// vectorised sums per row, each exact here: v (1 - v) is 0 for v = 0 and 1 only (and NaN
+// for a NaN, inf for an inf), so the first is 0 iff every entry is 0 or 1; of zeros and ones
+// the second is the number of ones, and with a single one the third is its column.
+bool one_hot_rows(const Eigen::Ref<const RowMatrix>& targets,
+                  const Eigen::Ref<const RowMatrix>& mask, const Eigen::RowVectorXd& columns,
+                  std::vector<Eigen::Index>& action, Eigen::VectorXd& taken) {
+  const Eigen::Index rows = mask.rows();
+  action.resize(static_cast<std::size_t>(rows));
+  taken.resize(rows);
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const auto row = mask.row(i);
+    if ((row.array() * (1.0 - row.array())).abs().sum() != 0.0 || row.sum() != 1.0) return false;
+    action[static_cast<std::size_t>(i)] = static_cast<Eigen::Index>(row.dot(columns));
+  }
+  // The targets in a loop of their own: one cache line per row, independent loads.
+  for (Eigen::Index i = 0; i < rows; ++i) taken[i] = targets(i, action[static_cast<std::size_t>(i)]);
+  return true;
+}
+
+// The hidden layers' sigmoid in place, as Mlp::propagate computes it (the same bits).
+void sigmoid_in_place(Eigen::MatrixXd& h, double c) {
+  double* p = h.data();
+  const Eigen::Index n = h.size();
+  for (Eigen::Index i = 0; i < n; ++i) p[i] = fast_exp(-c * p[i]);
+  for (Eigen::Index i = 0; i < n; ++i) p[i] = 1.0 / (1.0 + p[i]);
+}
+
+// Layers top, top - 1, ..., 0 of back-propagation with delta[top] given: each layer's weight
+// and bias gradients (sums over the rows) and, below it, the delta of the layer before.
+void backward_from(const Mlp& mlp, const std::vector<Eigen::MatrixXd>& act,
+                   std::vector<Eigen::MatrixXd>& delta, std::size_t top, double c, Gradients& out) {
+  for (std::size_t l = top + 1; l-- > 0;) {
+    const Eigen::MatrixXd& d = delta[l];
+    out.weights[l].noalias() = d.transpose() * act[l];
+    out.biases[l].noalias() = d.colwise().sum().transpose();
+    if (l > 0) {
+      Eigen::MatrixXd& d_prev = delta[l - 1];
+      d_prev.resize(d.rows(), mlp.weights(static_cast<int>(l)).cols());
+      d_prev.noalias() = d * mlp.weights(static_cast<int>(l));
+      d_prev.array() *= c * act[l].array() * (1.0 - act[l].array());
+    }
+  }
+}
+
+}  // namespace
 
 void BackpropConfig::validate() const {
   if (minibatch < 0) {
@@ -40,6 +94,8 @@ Backprop::Backprop(const MlpShape& shape) : shape_(shape) {
     grad_.biases.push_back(Eigen::VectorXd::Zero(sizes[l]));
   }
   velocity_ = grad_;
+  columns_.resize(shape_.outputs);
+  for (Eigen::Index k = 0; k < columns_.size(); ++k) columns_[k] = static_cast<double>(k);
   set_thread_pool(nullptr);
 }
 
@@ -98,7 +154,6 @@ double Backprop::chunk_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatri
                                  const Eigen::Ref<const RowMatrix>& mask, ChunkWorkspace& w,
                                  Gradients& out) const {
   const Eigen::MatrixXd& y = mlp.forward(inputs, w.ws);
-  const auto& act = w.ws.activations();
   const std::size_t layers = w.delta.size();
   const Eigen::Index n = inputs.rows();
   const double c = shape_.c;
@@ -113,39 +168,101 @@ double Backprop::chunk_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatri
     // d phi / dh = c phi (1 - phi) for phi = 1 / (1 + exp(-c h)).
     d_out.array() *= c * y.array() * (1.0 - y.array());
   }
-
-  for (std::size_t l = layers; l-- > 0;) {
-    const Eigen::MatrixXd& d = w.delta[l];
-    out.weights[l].noalias() = d.transpose() * act[l];
-    out.biases[l].noalias() = d.colwise().sum().transpose();
-    if (l > 0) {
-      Eigen::MatrixXd& d_prev = w.delta[l - 1];
-      d_prev.resize(n, mlp.weights(static_cast<int>(l)).cols());
-      d_prev.noalias() = d * mlp.weights(static_cast<int>(l));
-      d_prev.array() *= c * act[l].array() * (1.0 - act[l].array());
-    }
-  }
+  backward_from(mlp, w.ws.activations(), w.delta, layers - 1, c, out);
   return loss_sum;
 }
 
-double Backprop::compute_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
-                                   const Eigen::Ref<const RowMatrix>& targets,
-                                   const Eigen::Ref<const RowMatrix>& mask) {
-  check(mlp, inputs, targets, mask);
+double Backprop::chunk_gradients_one_hot(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                                         std::span<const Eigen::Index> action,
+                                         const Eigen::Ref<const Eigen::VectorXd>& taken,
+                                         ChunkWorkspace& w, Gradients& out) const {
+  const std::size_t top = w.delta.size() - 1;  // the output layer
   const Eigen::Index n = inputs.rows();
+  const double c = shape_.c;
+
+  // The hidden layers with Mlp::forward's expressions (so the same bits), not the output.
+  std::vector<Eigen::MatrixXd>& act = w.act;
+  if (act.size() != top + 1) act.resize(top + 1);
+  const FeatureScaling& scaling = mlp.scaling();
+  act[0].resize(n, shape_.inputs);
+  act[0].noalias() = ((inputs.rowwise() - scaling.offset.transpose()).array().rowwise() *
+                      scaling.scale.transpose().array())
+                         .matrix();
+  for (std::size_t l = 0; l < top; ++l) {
+    const int li = static_cast<int>(l);
+    Eigen::MatrixXd& a = act[l + 1];
+    a.resize(n, mlp.weights(li).rows());
+    a.noalias() = act[l] * mlp.weights(li).transpose();
+    a.rowwise() += mlp.biases(li).transpose();
+    sigmoid_in_place(a, c);
+  }
+
+  // The output layer, one output k_i = action[i] per row: w_taken.row(i) = W.row(k_i),
+  // gathered column by column (both are column-major), and h_i = w_taken.row(i) . a.row(i)
+  // + b_k, the products summed over the hidden neurons in order.
+  const Eigen::MatrixXd& wout = mlp.weights(static_cast<int>(top));
+  const Eigen::VectorXd& bout = mlp.biases(static_cast<int>(top));
+  const Eigen::MatrixXd& a = act[top];
+  const Eigen::Index hidden = a.cols();
+  Eigen::MatrixXd& wt = w.w_taken;
+  wt.resize(n, hidden);
+  Eigen::VectorXd& d = w.d_taken;
+  d.resize(n);
+  d.setZero();
+  for (Eigen::Index j = 0; j < hidden; ++j) {
+    const double* wj = wout.col(j).data();
+    double* tj = wt.col(j).data();
+    const double* aj = a.col(j).data();
+    for (Eigen::Index i = 0; i < n; ++i) tj[i] = wj[action[static_cast<std::size_t>(i)]];
+    for (Eigen::Index i = 0; i < n; ++i) d[i] += tj[i] * aj[i];
+  }
+  // y, the error e = y - t (times the mask's 1), the loss term e^2 and dL/dh = e phi'(h): the
+  // dense path's expressions for the one output.
+  const bool sigmoid = shape_.output == OutputActivation::kSigmoid;
+  double loss_sum = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double y = d[i] + bout[action[static_cast<std::size_t>(i)]];
+    if (sigmoid) y = 1.0 / (1.0 + fast_exp(-c * y));
+    const double e = y - taken[i];
+    loss_sum += e * e;
+    // d phi / dh = c phi (1 - phi) for phi = 1 / (1 + exp(-c h)).
+    d[i] = sigmoid ? e * (c * y * (1.0 - y)) : e;
+  }
+  // The gradient rows of the trained outputs (the others stay zero), the rows added in order.
+  Eigen::MatrixXd& gw = out.weights[top];
+  Eigen::VectorXd& gb = out.biases[top];
+  gw.setZero();
+  gb.setZero();
+  for (Eigen::Index j = 0; j < hidden; ++j) {
+    double* gj = gw.col(j).data();
+    const double* aj = a.col(j).data();
+    for (Eigen::Index i = 0; i < n; ++i) gj[action[static_cast<std::size_t>(i)]] += d[i] * aj[i];
+  }
+  for (Eigen::Index i = 0; i < n; ++i) gb[action[static_cast<std::size_t>(i)]] += d[i];
+  if (top == 0) return loss_sum;
+
+  // The last hidden layer's delta: d_i times the trained output's weight row, times phi'.
+  Eigen::MatrixXd& d_prev = w.delta[top - 1];
+  d_prev.resize(n, hidden);
+  d_prev = (wt.array().colwise() * d.array()).matrix();
+  d_prev.array() *= c * a.array() * (1.0 - a.array());
+  backward_from(mlp, act, w.delta, top - 1, c, out);
+  return loss_sum;
+}
+
+template <class ChunkFn>
+double Backprop::over_chunks(Eigen::Index n, ChunkFn&& chunk_fn) {
   const int chunks = static_cast<int>((n + kChunkRows - 1) / kChunkRows);
   if (static_cast<int>(partial_.size()) < chunks) {
     partial_.resize(static_cast<std::size_t>(chunks), grad_);
     partial_loss_.resize(static_cast<std::size_t>(chunks));
   }
-  const bool masked = mask.size() != 0;
   auto one = [&](int chunk, int worker) {
     const Eigen::Index first = chunk * kChunkRows;
     const Eigen::Index rows = std::min(kChunkRows, n - first);
-    const auto m = masked ? mask.middleRows(first, rows) : mask.topRows(0);
     partial_loss_[static_cast<std::size_t>(chunk)] =
-        chunk_gradients(mlp, inputs.middleRows(first, rows), targets.middleRows(first, rows), m,
-                        workers_[static_cast<std::size_t>(worker)], partial_[static_cast<std::size_t>(chunk)]);
+        chunk_fn(first, rows, workers_[static_cast<std::size_t>(worker)],
+                 partial_[static_cast<std::size_t>(chunk)]);
   };
   if (pool_ != nullptr && pool_->size() > 1 && chunks > 1) {
     pool_->parallel_for(chunks, one);
@@ -167,6 +284,40 @@ double Backprop::compute_gradients(const Mlp& mlp, const Eigen::Ref<const RowMat
   }
   for (int k = 0; k < chunks; ++k) loss_sum += partial_loss_[static_cast<std::size_t>(k)];
   return 0.5 * inv_n * loss_sum;
+}
+
+double Backprop::dense_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                                 const Eigen::Ref<const RowMatrix>& targets,
+                                 const Eigen::Ref<const RowMatrix>& mask) {
+  const bool masked = mask.size() != 0;
+  return over_chunks(inputs.rows(), [&](Eigen::Index first, Eigen::Index rows, ChunkWorkspace& w,
+                                        Gradients& out) {
+    const auto m = masked ? mask.middleRows(first, rows) : mask.topRows(0);
+    return chunk_gradients(mlp, inputs.middleRows(first, rows), targets.middleRows(first, rows), m,
+                           w, out);
+  });
+}
+
+double Backprop::one_hot_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                                   std::span<const Eigen::Index> action,
+                                   const Eigen::Ref<const Eigen::VectorXd>& taken) {
+  return over_chunks(inputs.rows(), [&](Eigen::Index first, Eigen::Index rows, ChunkWorkspace& w,
+                                        Gradients& out) {
+    return chunk_gradients_one_hot(
+        mlp, inputs.middleRows(first, rows),
+        action.subspan(static_cast<std::size_t>(first), static_cast<std::size_t>(rows)),
+        taken.segment(first, rows), w, out);
+  });
+}
+
+double Backprop::compute_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                                   const Eigen::Ref<const RowMatrix>& targets,
+                                   const Eigen::Ref<const RowMatrix>& mask) {
+  check(mlp, inputs, targets, mask);
+  if (mask.size() != 0 && one_hot_rows(targets, mask, columns_, action_, taken_)) {
+    return one_hot_gradients(mlp, inputs, action_, taken_);
+  }
+  return dense_gradients(mlp, inputs, targets, mask);
 }
 
 void Backprop::apply(Mlp& mlp, double eta) {
@@ -217,23 +368,40 @@ double Backprop::sequential_epoch(Mlp& mlp, const Eigen::Ref<const RowMatrix>& i
 
 double Backprop::minibatch_epoch(Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                                  const Eigen::Ref<const RowMatrix>& targets,
-                                 const Eigen::Ref<const RowMatrix>& mask, double eta, int batch) {
+                                 const Eigen::Ref<const RowMatrix>& mask, double eta, int batch,
+                                 bool one_hot) {
   const Eigen::Index n = inputs.rows();
   const bool masked = mask.size() != 0;
   double weighted = 0.0;
   for (Eigen::Index start = 0; start < n; start += batch) {
     const Eigen::Index b = std::min<Eigen::Index>(batch, n - start);
     batch_inputs_.resize(b, inputs.cols());
-    batch_targets_.resize(b, targets.cols());
-    if (masked) batch_mask_.resize(b, mask.cols());
-    for (Eigen::Index k = 0; k < b; ++k) {
-      const Eigen::Index i = order_[static_cast<std::size_t>(start + k)];
-      batch_inputs_.row(k) = inputs.row(i);
-      batch_targets_.row(k) = targets.row(i);
-      if (masked) batch_mask_.row(k) = mask.row(i);
+    double loss = 0.0;
+    if (one_hot) {
+      // Every mask row one-hot (train() found action_ and taken_): gather only the inputs,
+      // the actions and their targets, not the |A|-wide target and mask rows.
+      batch_action_.resize(static_cast<std::size_t>(b));
+      batch_taken_.resize(b);
+      for (Eigen::Index k = 0; k < b; ++k) {
+        const auto i = static_cast<std::size_t>(order_[static_cast<std::size_t>(start + k)]);
+        batch_inputs_.row(k) = inputs.row(static_cast<Eigen::Index>(i));
+        batch_action_[static_cast<std::size_t>(k)] = action_[i];
+        batch_taken_[k] = taken_[static_cast<Eigen::Index>(i)];
+      }
+      loss = one_hot_gradients(mlp, batch_inputs_, batch_action_, batch_taken_);
+      apply(mlp, eta);
+    } else {
+      batch_targets_.resize(b, targets.cols());
+      if (masked) batch_mask_.resize(b, mask.cols());
+      for (Eigen::Index k = 0; k < b; ++k) {
+        const Eigen::Index i = order_[static_cast<std::size_t>(start + k)];
+        batch_inputs_.row(k) = inputs.row(i);
+        batch_targets_.row(k) = targets.row(i);
+        if (masked) batch_mask_.row(k) = mask.row(i);
+      }
+      loss = masked ? batch_update(mlp, batch_inputs_, batch_targets_, batch_mask_, eta)
+                    : batch_update(mlp, batch_inputs_, batch_targets_, mask, eta);
     }
-    const double loss = masked ? batch_update(mlp, batch_inputs_, batch_targets_, batch_mask_, eta)
-                               : batch_update(mlp, batch_inputs_, batch_targets_, mask, eta);
     weighted += loss * static_cast<double>(b);
   }
   return weighted / static_cast<double>(n);
@@ -249,6 +417,9 @@ double Backprop::train(Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
   const Eigen::Index n = inputs.rows();
   const bool full_batch =
       config.mode == BackpropMode::kBatch && (config.minibatch == 0 || config.minibatch >= n);
+  // Batch mode looks at the mask once for all epochs; sequential steps look at their row.
+  const bool one_hot = config.mode == BackpropMode::kBatch && mask.size() != 0 &&
+                       one_hot_rows(targets, mask, columns_, action_, taken_);
   if (!full_batch) {
     order_.resize(static_cast<std::size_t>(n));
     std::iota(order_.begin(), order_.end(), 0);
@@ -256,7 +427,12 @@ double Backprop::train(Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
   double loss = 0.0;
   for (int e = 0; e < config.epochs; ++e) {
     if (full_batch) {
-      loss = batch_update(mlp, inputs, targets, mask, eta);
+      if (one_hot) {
+        loss = one_hot_gradients(mlp, inputs, action_, taken_);
+        apply(mlp, eta);
+      } else {
+        loss = batch_update(mlp, inputs, targets, mask, eta);
+      }
       continue;
     }
     if (config.shuffle) {
@@ -268,7 +444,7 @@ double Backprop::train(Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
     }
     loss = config.mode == BackpropMode::kSequential
                ? sequential_epoch(mlp, inputs, targets, mask, eta, order_)
-               : minibatch_epoch(mlp, inputs, targets, mask, eta, config.minibatch);
+               : minibatch_epoch(mlp, inputs, targets, mask, eta, config.minibatch, one_hot);
   }
   return loss;
 }

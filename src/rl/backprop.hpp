@@ -71,6 +71,20 @@ inline const RowMatrix& no_mask() {
 // Determinism on any number of threads: a gradient over N rows is the sum of the gradients of
 // fixed chunks of kChunkRows consecutive rows (the last one shorter), each computed by one
 // worker, added in chunk order. The chunks do not depend on the pool, so neither do the bits.
+//
+// One-hot masks (Q-learning: every row trains only the output of its action): when every
+// mask row has exactly one nonzero entry and it is 1.0, the gradient skips the outputs the
+// mask zeroes: per row only the trained output's net input, delta and weight-row gradient
+// (the hidden layers as usual): near the cost of a one-output network rather than |A| times
+// the output layer (bench/rl_bench.cpp, BM_Backprop_QMinibatchEpoch). The same loss and
+// gradient as the dense masked sums to rounding (the same nonzero terms added in another
+// order; the dense path's other terms are exact zeros, except that it turns a NaN or inf
+// target or output of an untrained output into NaN, which this path never reads), and the
+// same chunks, so still the same bits on any number of threads. Any other mask (a 0.5, two 1s, a row of
+// zeros) takes the dense path. compute_gradients() looks at all its rows (so does every
+// sequential step and every mini-batch); train() in batch mode looks once at the whole mask
+// for all its epochs, and if it is one-hot, mini-batches gather only each row's action and
+// target instead of the |A|-wide target and mask rows.
 class Backprop {
  public:
   static constexpr Eigen::Index kChunkRows = 64;
@@ -82,7 +96,7 @@ class Backprop {
   void set_thread_pool(ThreadPool* pool);
 
   // Mean loss L over the rows and its gradient (stored in gradients()). `mask` is either
-  // empty (0 x 0: every output counts) or shaped like `targets`.
+  // empty (0 x 0: every output counts) or shaped like `targets` (one-hot: see above).
   double compute_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                            const Eigen::Ref<const RowMatrix>& targets,
                            const Eigen::Ref<const RowMatrix>& mask);
@@ -119,19 +133,50 @@ class Backprop {
              const Eigen::Ref<const RowMatrix>& targets,
              const Eigen::Ref<const RowMatrix>& mask) const;
   void apply(Mlp& mlp, double eta);
+  // `one_hot`: every row of `mask` is one-hot, action_ and taken_ hold its actions and
+  // targets (train() looked), so the batches need only those.
   double minibatch_epoch(Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                          const Eigen::Ref<const RowMatrix>& targets,
-                         const Eigen::Ref<const RowMatrix>& mask, double eta, int batch);
+                         const Eigen::Ref<const RowMatrix>& mask, double eta, int batch,
+                         bool one_hot);
 
   // One worker's buffers for a chunk: activations and dL/d(net input) per layer.
   struct ChunkWorkspace {
     MlpWorkspace ws;
     std::vector<Eigen::MatrixXd> delta;
+    // The one-hot path: the hidden layers' activations ([0] the scaled inputs, [l + 1] the
+    // output of hidden layer l), each row's weight row of its trained output, and that
+    // output's dL/dh per row.
+    std::vector<Eigen::MatrixXd> act;
+    Eigen::MatrixXd w_taken;
+    Eigen::VectorXd d_taken;
   };
-  // Sums (not means) over the chunk's rows into `out`; returns sum m (y - t)^2.
+  // Runs chunk_fn(first row, rows, workspace, gradients) -> sum of loss terms on every chunk
+  // (over the pool), then adds the chunks in order into grad_ / n. Returns the mean loss L.
+  template <class ChunkFn>
+  double over_chunks(Eigen::Index n, ChunkFn&& chunk_fn);
+  // The mean loss and gradient, every output of a row weighted by its mask entry (the dense
+  // path), or only the output action[i] of row i with target taken[i] (the one-hot path).
+  double dense_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                         const Eigen::Ref<const RowMatrix>& targets,
+                         const Eigen::Ref<const RowMatrix>& mask);
+  double one_hot_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                           std::span<const Eigen::Index> action,
+                           const Eigen::Ref<const Eigen::VectorXd>& taken);
+  // Sums (not means) over the chunk's rows into `out`; return sum m (y - t)^2.
   double chunk_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                          const Eigen::Ref<const RowMatrix>& targets, const Eigen::Ref<const RowMatrix>& mask,
                          ChunkWorkspace& w, Gradients& out) const;
+  // The same sums for rows that each train one output (Q-learning's samples): the hidden
+  // layers as the dense path computes them, then per row only the trained output: its net
+  // input (its weight row . the last hidden layer + its bias), its delta, its weight row's and
+  // bias' gradient, and the last hidden layer's delta = delta * that weight row. The other
+  // outputs' terms are exact zeros in the dense sums, so the results are the dense path's to
+  // rounding (the same terms, added in another order).
+  double chunk_gradients_one_hot(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                                 std::span<const Eigen::Index> action,
+                                 const Eigen::Ref<const Eigen::VectorXd>& taken,
+                                 ChunkWorkspace& w, Gradients& out) const;
 
   MlpShape shape_;
   ThreadPool* pool_ = nullptr;
@@ -143,6 +188,11 @@ class Backprop {
   double momentum_ = 0.0;
   std::vector<int> order_;
   RowMatrix batch_inputs_, batch_targets_, batch_mask_;
+  // A one-hot mask's actions (the column of each row's 1) and their targets: of the rows
+  // compute_gradients() or train() was given, and of the current mini-batch.
+  std::vector<Eigen::Index> action_, batch_action_;
+  Eigen::VectorXd taken_, batch_taken_;
+  Eigen::RowVectorXd columns_;  // 0, 1, ..., outputs - 1: finds a one-hot row's 1
 };
 
 }  // namespace sslrl::rl

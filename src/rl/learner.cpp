@@ -217,6 +217,40 @@ double EpisodeStats::mean_steps_to_success() const {
                : std::numeric_limits<double>::quiet_NaN();
 }
 
+void SampleSink::write(ByteWriter& w) const {
+  w.put(features_);
+  w.put(outputs_);
+  w.put(masked_);
+  w.put(rows_);
+  w.put_span(std::span<const double>(inputs_));
+  w.put_span(std::span<const double>(targets_));
+  w.put_span(std::span<const double>(mask_));
+  w.put_string(error_);
+}
+
+void SampleSink::read(ByteReader& r) {
+  const int features = r.get<int>(), outputs = r.get<int>();
+  const bool masked = r.get<bool>();
+  const int rows = r.get<int>();
+  std::vector<double> inputs = r.get_vector<double>(), targets = r.get_vector<double>(), mask = r.get_vector<double>();
+  std::string error = r.get_string();
+  const auto n = static_cast<std::size_t>(rows);
+  if (features < 0 || outputs < 0 || rows < 0 ||
+      inputs.size() != n * static_cast<std::size_t>(features) || targets.size() != n * static_cast<std::size_t>(outputs) ||
+      mask.size() != (masked ? n * static_cast<std::size_t>(outputs) : 0)) {
+    throw std::runtime_error(fmt::format("samples from another rank do not fit: {} rows of {} features, {} outputs",
+                                         rows, features, outputs));
+  }
+  features_ = features;
+  outputs_ = outputs;
+  masked_ = masked;
+  rows_ = rows;
+  inputs_ = std::move(inputs);
+  targets_ = std::move(targets);
+  mask_ = std::move(mask);
+  error_ = std::move(error);
+}
+
 void SampleSink::reset(int features, int outputs, bool masked) {
   features_ = features;
   outputs_ = outputs;

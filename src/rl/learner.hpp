@@ -48,6 +48,8 @@
 #include <utility>
 #include <vector>
 
+#include "common/bytes.hpp"
+#include "common/group.hpp"
 #include "rl/backprop.hpp"
 #include "rl/environment.hpp"
 #include "rl/mlp.hpp"
@@ -224,6 +226,10 @@ class SampleSink {
   }
   bool ok() const { return error_.empty(); }
   const std::string& error() const { return error_; }
+  // The rows and the error as a message between ranks, and back (read() replaces the
+  // contents; throws std::runtime_error for a message that does not fit).
+  void write(ByteWriter& w) const;
+  void read(ByteReader& r);
 
  private:
   static std::span<const double> row(const std::vector<double>& v, int width, int i) {
@@ -248,6 +254,7 @@ struct Progress {
   EpisodeStats last_round;  // the last round's training episodes (with exploration)
   std::optional<EpisodeStats> last_evaluation;
   double seconds = 0.0;      // wall clock since train() started, s
+  double cpu_seconds = 0.0;  // CPU time of the learner's threads since train() started, s
   const Mlp* mlp = nullptr;  // the current network, valid during the callback
 };
 
@@ -308,6 +315,15 @@ class Learner {
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
 
+  // Spreads every round's rollouts and every evaluation's episodes over the ranks of
+  // `group` (all ranks construct the same learner and call train() together): rank r plays
+  // the round's episodes j with j % size == r and sends their samples to rank 0, which
+  // merges them in episode order, trains and sends the weights back. Rank 0 alone runs the
+  // callbacks and holds the replay window. Results are bit-identical for any number of
+  // ranks. nullptr: this process alone.
+  void set_group(const Group* group) { group_ = group && group->size() > 1 ? group : nullptr; }
+  bool is_root() const { return !group_ || group_->rank() == 0; }
+
   const E& env() const { return env_; }
   const LearnerConfig& config() const { return config_; }
   const Algorithm& algorithm() const { return algo_; }
@@ -366,10 +382,28 @@ class Learner {
     const std::int64_t first = episodes_;
     const int n = static_cast<int>(
         std::min<std::int64_t>(config_.episodes_per_round, config_.max_episodes - first));
+    if (group_) {
+      if (!distributed_rollouts(first, n)) return true;  // not rank 0: the weights came back
+      try {
+        merge_and_train(first, n);
+      } catch (const DivergenceError& e) {
+        send_round_result(e.what());
+        throw;
+      }
+      send_round_result({});
+      return true;
+    }
     pool_.parallel_for(n, [&](int j, int w) {
       const auto k = static_cast<std::size_t>(j);
       rollout(first + j, workers_[static_cast<std::size_t>(w)], sinks_[k], records_[k]);
     });
+    merge_and_train(first, n);
+    return true;
+  }
+
+ private:
+  // Rank 0 merges the round's samples in episode order and trains.
+  void merge_and_train(std::int64_t first, int n) {
 
     // Merge in episode order; refuse the whole round if any sample is not finite.
     for (int j = 0; j < n; ++j) {
@@ -410,14 +444,143 @@ class Learner {
             std::isfinite(loss_) ? "non-finite weights" : fmt::format("loss {}", loss_), first));
       }
     }
+  }
+
+  // This rank's share of the round's episodes; their samples go to rank 0. Returns true on
+  // rank 0 (sinks_ and records_ then hold every episode); elsewhere, after taking the
+  // round's outcome from rank 0, false.
+  bool distributed_rollouts(std::int64_t first, int n) {
+    const int size = group_->size(), rank = group_->rank();
+    std::vector<int> mine;
+    for (int j = rank; j < n; j += size) mine.push_back(j);
+    pool_.parallel_for(static_cast<int>(mine.size()), [&](int i, int w) {
+      const auto k = static_cast<std::size_t>(mine[static_cast<std::size_t>(i)]);
+      rollout(first + static_cast<std::int64_t>(k), workers_[static_cast<std::size_t>(w)], sinks_[k], records_[k]);
+    });
+    ByteWriter out;
+    if (rank != 0) {
+      out.put<std::uint64_t>(mine.size());
+      for (const int j : mine) {
+        const auto k = static_cast<std::size_t>(j);
+        out.put<int>(j);
+        sinks_[k].write(out);
+        out.put(records_[k]);
+      }
+    }
+    std::vector<std::vector<std::uint8_t>> all = group_->gather_to_root(std::move(out.bytes()));
+    if (rank != 0) {
+      receive_round_result();
+      return false;
+    }
+    for (int r = 1; r < size; ++r) {
+      ByteReader in(all[static_cast<std::size_t>(r)]);
+      const auto count = in.get<std::uint64_t>();
+      for (std::uint64_t c = 0; c < count; ++c) {
+        const int j = in.get<int>();
+        if (j < 0 || j >= n || j % size != r) throw std::runtime_error(fmt::format("rank {} sent episode slot {}", r, j));
+        const auto k = static_cast<std::size_t>(j);
+        sinks_[k].read(in);
+        records_[k] = in.get<EpisodeRecord>();
+      }
+    }
     return true;
   }
 
+  // Rank 0 to the others after a round: ok (the weights and counters) or the divergence.
+  void send_round_result(const std::string& error) {
+    ByteWriter w;
+    w.put_string(error);
+    w.put(episodes_);
+    w.put(rounds_);
+    w.put(samples_);
+    w.put(loss_);
+    w.put(eta_);
+    w.put_span(std::span<const double>(mlp_.parameters()));
+    group_->broadcast(w.bytes());
+  }
+  void receive_round_result() {
+    std::vector<std::uint8_t> bytes;
+    group_->broadcast(bytes);
+    ByteReader r(bytes);
+    const std::string error = r.get_string();
+    episodes_ = r.get<std::int64_t>();
+    rounds_ = r.get<std::int64_t>();
+    samples_ = r.get<std::int64_t>();
+    loss_ = r.get<double>();
+    eta_ = r.get<double>();
+    const std::vector<double> p = r.get_vector<double>();
+    if (p.size() != mlp_.num_parameters()) throw std::runtime_error("rank 0 sent a network of another size");
+    mlp_.set_parameters(p);
+    if (!error.empty()) {
+      failed_ = true;
+      throw DivergenceError(error);
+    }
+  }
+
+  // Everything rank 0's learner state holds that the others need to play: the network and
+  // the counters (after a resume, say).
+  void share_start() {
+    ByteWriter w;
+    w.put(episodes_);
+    w.put(rounds_);
+    w.put(samples_);
+    w.put_span(std::span<const double>(mlp_.parameters()));
+    if (group_->rank() != 0) w.bytes().clear();
+    group_->broadcast(w.bytes());
+    if (group_->rank() == 0) return;
+    ByteReader r(w.bytes());
+    episodes_ = r.get<std::int64_t>();
+    rounds_ = r.get<std::int64_t>();
+    samples_ = r.get<std::int64_t>();
+    const std::vector<double> p = r.get_vector<double>();
+    if (p.size() != mlp_.num_parameters()) throw std::runtime_error("rank 0 sent a network of another size");
+    mlp_.set_parameters(p);
+  }
+
+  // Rank 0's decision, on every rank.
+  bool agree(bool rank0_says) const {
+    ByteWriter w;
+    w.put<std::uint8_t>(rank0_says ? 1 : 0);
+    group_->broadcast(w.bytes());
+    return ByteReader(w.bytes()).get<std::uint8_t>() != 0;
+  }
+
+ public:
+
   // Greedy evaluation (epsilon 0) on the test episodes with the current network.
+  // With a group, every rank plays the test episodes i with i % size == rank; rank 0 gets
+  // the statistics of all of them (in seed order), the others an empty count.
   EpisodeStats evaluate() {
-    EpisodeStats s = rl::evaluate(
-        env_, [&] { return algo_.make_greedy_policy(env_, mlp_, config_.gamma); }, test_seeds_,
-        config_.max_steps_per_episode, pool_);
+    EpisodeStats s;
+    if (!group_) {
+      s = rl::evaluate(
+          env_, [&] { return algo_.make_greedy_policy(env_, mlp_, config_.gamma); }, test_seeds_,
+          config_.max_steps_per_episode, pool_);
+    } else {
+      const int size = group_->size(), rank = group_->rank();
+      std::vector<std::uint64_t> mine;
+      for (std::size_t i = static_cast<std::size_t>(rank); i < test_seeds_.size(); i += static_cast<std::size_t>(size)) {
+        mine.push_back(test_seeds_[i]);
+      }
+      std::vector<EpisodeRecord> records = run_episodes_on_pool(mine);
+      ByteWriter w;
+      w.put_span(std::span<const EpisodeRecord>(records));
+      const auto all = group_->gather_to_root(std::move(w.bytes()));
+      if (rank == 0) {
+        std::vector<std::vector<EpisodeRecord>> by_rank(static_cast<std::size_t>(size));
+        by_rank[0] = std::move(records);
+        for (int r = 1; r < size; ++r) {
+          ByteReader in(all[static_cast<std::size_t>(r)]);
+          by_rank[static_cast<std::size_t>(r)] = in.get_vector<EpisodeRecord>();
+        }
+        for (std::size_t i = 0; i < test_seeds_.size(); ++i) {
+          const auto& from = by_rank[i % static_cast<std::size_t>(size)];
+          const std::size_t at = i / static_cast<std::size_t>(size);
+          if (at >= from.size()) throw std::runtime_error("evaluation: a rank sent too few episodes");
+          s.add(from[at]);
+        }
+      }
+    }
     s.after_episodes = episodes_;
     last_eval_ = s;
     return s;
@@ -427,13 +590,17 @@ class Learner {
   // every eval_every_episodes and at the end (if test_episodes > 0).
   TrainReport train(const Callbacks& callbacks = {}) {
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = cpu_seconds();
     TrainReport report;
     const auto seconds = [&] {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
     const bool evaluating = config_.test_episodes > 0;
+    if (group_) share_start();
     while (true) {
-      if (callbacks.stop_requested && callbacks.stop_requested()) {
+      bool stop = is_root() && callbacks.stop_requested && callbacks.stop_requested();
+      if (group_) stop = agree(stop);  // every rank stops after the same round
+      if (stop) {
         report.stopped_early = episodes_ < config_.max_episodes;
         break;
       }
@@ -442,21 +609,25 @@ class Learner {
       const std::int64_t every = config_.eval_every_episodes;
       if (evaluating && every > 0 && episodes_ / every > before / every) {
         evaluate();
-        if (callbacks.on_evaluation) callbacks.on_evaluation(*last_eval_, mlp_);
+        if (is_root() && callbacks.on_evaluation) callbacks.on_evaluation(*last_eval_, mlp_);
       }
-      if (callbacks.on_round) callbacks.on_round(progress(seconds()));
+      if (is_root() && callbacks.on_round) callbacks.on_round(progress(seconds(), cpu_seconds() - cpu0));
     }
     // A stopped run evaluates nothing more: it resumes later on the uninterrupted schedule.
     if (evaluating && !report.stopped_early &&
         (!last_eval_ || last_eval_->after_episodes != episodes_)) {
       evaluate();
-      if (callbacks.on_evaluation) callbacks.on_evaluation(*last_eval_, mlp_);
+      if (is_root() && callbacks.on_evaluation) callbacks.on_evaluation(*last_eval_, mlp_);
     }
-    report.progress = progress(seconds());
+    report.progress = progress(seconds(), cpu_seconds() - cpu0);
     return report;
   }
 
-  Progress progress(double seconds = 0.0) const {
+  // CPU time of the calling thread and of the learner's pool, s (train() reports the part
+  // spent in it).
+  double cpu_seconds() const { return thread_cpu_seconds() + pool_.worker_cpu_seconds(); }
+
+  Progress progress(double seconds = 0.0, double cpu_seconds = 0.0) const {
     Progress p;
     p.episodes = episodes_;
     p.max_episodes = config_.max_episodes;
@@ -469,6 +640,7 @@ class Learner {
     p.last_round = round_stats_;
     p.last_evaluation = last_eval_;
     p.seconds = seconds;
+    p.cpu_seconds = cpu_seconds;
     p.mlp = &mlp_;
     return p;
   }
@@ -485,6 +657,19 @@ class Learner {
           Algorithm::kName, mlp_.shape().describe(), env_.num_features(), algo_.num_outputs(env_)));
     }
     return 0;
+  }
+
+  std::vector<EpisodeRecord> run_episodes_on_pool(std::span<const std::uint64_t> seeds) {
+    using Policy = decltype(algo_.make_greedy_policy(env_, mlp_, config_.gamma));
+    std::vector<Policy> policies;
+    policies.reserve(static_cast<std::size_t>(pool_.size()));
+    for (int w = 0; w < pool_.size(); ++w) policies.push_back(algo_.make_greedy_policy(env_, mlp_, config_.gamma));
+    std::vector<EpisodeRecord> records(seeds.size());
+    pool_.parallel_for(static_cast<int>(seeds.size()), [&](int i, int w) {
+      const auto k = static_cast<std::size_t>(i);
+      records[k] = run_episode(env_, policies[static_cast<std::size_t>(w)], seeds[k], config_.max_steps_per_episode);
+    });
+    return records;
   }
 
   void rollout(std::int64_t episode, Worker& worker, SampleSink& sink, EpisodeRecord& rec) const {
@@ -526,6 +711,7 @@ class Learner {
   std::vector<std::uint64_t> test_seeds_;
   Mlp backup_;
   bool failed_ = false;
+  const Group* group_ = nullptr;
 };
 
 }  // namespace sslrl::rl

@@ -600,6 +600,16 @@ LoadedModel load_model(const std::filesystem::path& path, const std::optional<Ml
   return decode_model(std::as_bytes(std::span<const char>(r.bytes)), path.string(), expected);
 }
 
+LoadedModel load_model(const std::filesystem::path& path, std::span<const MlpShape> accepted) {
+  LoadedModel m = load_model(path);
+  if (std::find(accepted.begin(), accepted.end(), m.mlp.shape()) == accepted.end()) {
+    std::string want;
+    for (const MlpShape& a : accepted) want += (want.empty() ? "" : " or ") + a.describe();
+    fail(path.string(), fmt::format("shape mismatch: the file holds {}, expected {}", m.mlp.shape().describe(), want));
+  }
+  return m;
+}
+
 namespace {
 
 std::string column_label(const ModelInfo& info, int layer, int i) {

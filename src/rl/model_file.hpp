@@ -103,6 +103,9 @@ void save_model(const std::filesystem::path& path, const Mlp& mlp, const ModelIn
 // Reads at most kMaxModelFileBytes of a regular file (a FIFO or device is refused unread).
 LoadedModel load_model(const std::filesystem::path& path,
                        const std::optional<MlpShape>& expected = std::nullopt);
+// The same, accepting a network of any one of `accepted` shapes (a value function or Q(s, .)
+// of one task, say).
+LoadedModel load_model(const std::filesystem::path& path, std::span<const MlpShape> accepted);
 
 // The weights as readable markdown, like the thesis' Appendix B: one table per layer, one
 // row per neuron, one column per input of the layer plus the bias. First-layer columns use

@@ -2,6 +2,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <ctime>
+
+#include <pthread.h>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -33,6 +36,25 @@ bool spin_until(Done&& done, std::chrono::microseconds limit) {
 }
 
 }  // namespace
+
+namespace {
+double clock_seconds(clockid_t clock) {
+  timespec ts{};
+  if (clock_gettime(clock, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+double thread_cpu_seconds() { return clock_seconds(CLOCK_THREAD_CPUTIME_ID); }
+
+double ThreadPool::worker_cpu_seconds() const {
+  double sum = 0.0;
+  for (const std::thread& t : threads_) {
+    clockid_t clock{};
+    if (pthread_getcpuclockid(const_cast<std::thread&>(t).native_handle(), &clock) == 0) sum += clock_seconds(clock);
+  }
+  return sum;
+}
 
 ThreadPool::ThreadPool(int threads) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

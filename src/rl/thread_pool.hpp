@@ -23,6 +23,9 @@
 
 namespace sslrl::rl {
 
+// CPU time of the calling thread since it started, s.
+double thread_cpu_seconds();
+
 class ThreadPool {
  public:
   // threads <= 0 means std::thread::hardware_concurrency() (at least 1).
@@ -32,6 +35,10 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
 
   int size() const { return static_cast<int>(threads_.size()) + 1; }
+
+  // CPU time the pool's own threads (workers 1..size-1) have used since they started, s;
+  // the calling thread's is its own (thread_cpu_seconds()).
+  double worker_cpu_seconds() const;
 
   // If tasks throw, the exception of the lowest-numbered failing task is rethrown here, so
   // which error surfaces does not depend on scheduling. Tasks numbered above a known failure

@@ -44,7 +44,7 @@ rl::Transition EpisodePolicy::step(const tasks::ShootTask& task, tasks::ShootEpi
         if (mlp_->num_inputs() != task.num_features()) {
           throw std::invalid_argument("the learned model does not take this task's features");
         }
-        greedy_ = std::make_unique<rl::ValueGreedyPolicy<tasks::ShootTask>>(task, *mlp_, gamma_);
+        greedy_ = std::make_unique<rl::LearnedPolicy<tasks::ShootTask>>(task, *mlp_, gamma_);
       }
       return task.step(e, (*greedy_)(task.view(e)), on_frame);
     }

@@ -10,10 +10,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "rl/mlp.hpp"
 #include "rl/rng.hpp"
-#include "rl/td_value_iteration.hpp"
+#include "rl/learned_policy.hpp"
 #include "tasks/shoot_task.hpp"
 
 namespace sslrl::web {
@@ -25,7 +26,7 @@ struct ViewerExperiment {
   tasks::ShootTaskConfig task;
   double gamma = 0.95;               // the learner's discount, for the greedy look-ahead
   std::uint64_t test_seed = 0;       // live episodes start from the test episodes' seeds
-  rl::MlpShape mlp;                  // the shape of this experiment's learned models
+  std::vector<rl::MlpShape> mlp_shapes;  // the shapes of its learned models: V(s), Q(s, .)
 };
 
 class EpisodePolicy {
@@ -50,7 +51,7 @@ class EpisodePolicy {
   std::shared_ptr<const rl::Mlp> mlp_;
   double gamma_ = 0.0;
   const tasks::ShootTask* bound_task_ = nullptr;  // the task greedy_ / agent_ belong to
-  std::unique_ptr<rl::ValueGreedyPolicy<tasks::ShootTask>> greedy_;
+  std::unique_ptr<rl::LearnedPolicy<tasks::ShootTask>> greedy_;
   std::unique_ptr<tasks::HandcodedAgent> agent_;
   rl::Rng rng_{0};
 };

@@ -305,7 +305,7 @@ struct ViewerServer::Impl {
     std::lock_guard lock(model_mutex);
     if (!model || time != model_time || size != model_size) {
       try {
-        model = std::make_shared<const rl::LoadedModel>(rl::load_model(resolved, options.run->experiment.mlp));
+        model = std::make_shared<const rl::LoadedModel>(rl::load_model(resolved, options.run->experiment.mlp_shapes));
         model_version = fmt::format("{}:{}", time.time_since_epoch().count(), size);
         model_time = time;
         model_size = size;

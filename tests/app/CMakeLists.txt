@@ -14,6 +14,7 @@ sslrl_add_test_suite(app_tests
     trajectory_json_test.cpp
     shipped_experiments_test.cpp
     report_command_test.cpp
+    seed_stats_test.cpp
     record_episodes_test.cpp
     episode_log_test.cpp
     net_commands_test.cpp
@@ -25,3 +26,13 @@ target_compile_definitions(app_tests PRIVATE
   SSLRL_EXP1_CONFIG="${PROJECT_SOURCE_DIR}/experiments/exp1_stationary_ball.toml"
   SSLRL_EXPERIMENTS_DIR="${PROJECT_SOURCE_DIR}/experiments")
 add_dependencies(app_tests sslrl)
+
+# mpirun on localhost (docs/scaling.md): only in a build with MPI, and not under the
+# sanitizers (Open MPI's own allocations would be reported as leaks).
+find_program(SSLRL_MPIRUN NAMES mpirun mpiexec)
+if(SSLRL_MPI AND SSLRL_MPIRUN AND NOT SSLRL_SANITIZE)
+  add_test(NAME mpi_train_and_report_on_two_ranks
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:sslrl> ${SSLRL_MPIRUN}
+                   ${CMAKE_CURRENT_BINARY_DIR}/mpi_test_scratch)
+  set_tests_properties(mpi_train_and_report_on_two_ranks PROPERTIES TIMEOUT 900)
+endif()

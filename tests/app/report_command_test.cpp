@@ -30,7 +30,7 @@ TEST(Report, TinyBudgetWritesEveryPromisedFileAndReusesItsModels) {
   std::ostringstream log;
   ASSERT_EQ(run_report(o, log), 0);
   const fs::path r = o.out;
-  for (const char* f : {"results.md", "results.csv", "index.html", "figures/success_rates.svg"}) {
+  for (const char* f : {"results.md", "results.csv", "summary.csv", "index.html", "figures/success_rates.svg"}) {
     EXPECT_TRUE(fs::is_regular_file(r / f)) << f;
     EXPECT_GT(fs::file_size(r / f), 200u) << f;
   }
@@ -41,29 +41,39 @@ TEST(Report, TinyBudgetWritesEveryPromisedFileAndReusesItsModels) {
       EXPECT_NE(testing::read_file(p.string()).find("<svg"), std::string::npos) << p;
     }
     EXPECT_TRUE(fs::is_regular_file(r / "weights" / (std::string(id) + ".md")));
-    EXPECT_TRUE(fs::is_regular_file(r / "runs" / id / "model.sslrl"));
+    EXPECT_TRUE(fs::is_regular_file(r / "weights" / (std::string(id) + "-q_learning.md")));
+    for (const char* learner : {"td_value_iteration", "q_learning"}) {
+      EXPECT_TRUE(fs::is_regular_file(r / "runs" / id / learner / "seed-1" / "model.sslrl")) << learner;
+    }
     const std::string html = testing::read_file((r / "index.html").string());
     EXPECT_NE(html.find(std::string("figures/") + id + "_value.svg"), std::string::npos);
   }
   const std::string csv = testing::read_file((r / "results.csv").string());
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);  // header + two experiments x three worlds
+  // Header + per experiment and world: two learners' runs, the hand-coded baseline, two
+  // untrained networks; and the first baseline in the realistic world.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * (3 * 5 + 1));
   for (const char* w : {",ideal,", ",realistic,", ",grsim,"}) EXPECT_NE(csv.find(w), std::string::npos) << w;
+  for (const char* p : {",q_learning,1,", ",td_value_iteration,1,", ",handcoded,,", ",untrained_q_learning,,"}) {
+    EXPECT_NE(csv.find(p), std::string::npos) << p;
+  }
   EXPECT_NE(csv.find("exp8_pass,"), std::string::npos);
-  EXPECT_NE(csv.find(",false,"), std::string::npos);       // trained, not reused
+  EXPECT_NE(csv.find(",false\n"), std::string::npos);       // trained, not reused
   const std::string md = testing::read_file((r / "results.md").string());
   EXPECT_NE(md.find("| Experiment 3: shooting against a static goalkeeper"), std::string::npos);
   EXPECT_NE(md.find("## Where the skills hold"), std::string::npos);
-  EXPECT_NE(log.str().find("[2/2] exp8_pass"), std::string::npos);
+  EXPECT_NE(md.find("## Conclusions, from the seed distributions"), std::string::npos);
+  EXPECT_NE(md.find("## What each learner cost"), std::string::npos);
+  EXPECT_NE(log.str().find("exp8_pass q_learning seed 1"), std::string::npos) << log.str();
 
   // A second run finds the finished models and reuses them.
   std::ostringstream again;
   ASSERT_EQ(run_report(o, again), 0);
   EXPECT_NE(again.str().find("reusing the model"), std::string::npos) << again.str();
   const std::string csv2 = testing::read_file((r / "results.csv").string());
-  EXPECT_EQ(csv2.find(",false,"), std::string::npos);
+  EXPECT_EQ(csv2.find(",false\n"), std::string::npos);
   // The same numbers either way: only the reused column differs.
   std::string expected = csv;
-  for (std::size_t p; (p = expected.find(",false,")) != std::string::npos;) expected.replace(p, 7, ",true,");
+  for (std::size_t p; (p = expected.find(",false\n")) != std::string::npos;) expected.replace(p, 7, ",true\n");
   EXPECT_EQ(csv2, expected);
 }
 
@@ -85,15 +95,15 @@ TEST(Report, AChangedBudgetRetrainsInsteadOfReusing) {
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "figures" / "success_rates.svg"));
 }
 
-// The results table without its wall-time column.
+// The results table without its wall and CPU time columns.
 std::string rates_only(const std::string& csv) {
   std::string out;
   std::stringstream ss(csv);
   for (std::string line; std::getline(ss, line);) {
-    // Drop "training_seconds", the third field from the end.
-    const auto last = line.rfind(',');
-    const auto reused = line.rfind(',', last - 1);
-    const auto seconds = line.rfind(',', reused - 1);
+    // Drop "training_seconds" and "training_cpu_seconds", the third and second fields from the end.
+    const auto reused = line.rfind(',');
+    const auto cpu = line.rfind(',', reused - 1);
+    const auto seconds = line.rfind(',', cpu - 1);
     out += line.substr(0, seconds) + line.substr(reused) + "\n";
   }
   return out;
@@ -118,6 +128,55 @@ TEST(Report, ResultsAreTheSameWhateverTheNumberOfJobs) {
   }
   EXPECT_EQ(tables[0], tables[1]);
   EXPECT_NE(tables[0].find("exp9_pass_moving,"), std::string::npos);
+}
+
+TEST(Report, EverySeedOfEveryLearnerGetsARunAndTheSummaryHasTheirStatistics) {
+  testing::ScratchDir dir;
+  ReportOptions o;
+  o.experiments = "exp1";
+  o.out = dir.file("report");
+  o.seeds = 3;
+  o.episodes = 20;
+  o.test_episodes = 8;
+  o.figures = false;
+  o.threads = 2;
+  std::ostringstream log;
+  ASSERT_EQ(run_report(o, log), 0);
+  for (const char* learner : {"td_value_iteration", "q_learning"}) {
+    for (int seed : {1, 2, 3}) {
+      const fs::path run = fs::path(o.out) / "runs" / "exp1_stationary_ball" / learner / fmt::format("seed-{}", seed);
+      ASSERT_TRUE(fs::is_regular_file(run / "eval.json")) << run;
+      // Each run is trained with its own seed.
+      EXPECT_NE(testing::read_file((run / "eval.json").string()).find(fmt::format("\"seed\": {}", seed)),
+                std::string::npos);
+    }
+  }
+  const std::string summary = testing::read_file(o.out + "/summary.csv");
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 1 + 3 * 2);  // worlds x learners
+  EXPECT_NE(summary.find("exp1_stationary_ball,realistic,q_learning,3,"), std::string::npos) << summary;
+  const std::string md = testing::read_file(o.out + "/results.md");
+  EXPECT_NE(md.find("Each learner was trained with 3 seeds"), std::string::npos);
+  EXPECT_NE(md.find("TD V(s) against Q-learning"), std::string::npos);
+  // Three seeds of each learner and the baselines: 7 units.
+  EXPECT_NE(log.str().find("7 units"), std::string::npos) << log.str();
+}
+
+TEST(Report, UnknownLearnerAndResumeWithoutRunsAreRefusedBeforeAnyWork) {
+  testing::ScratchDir dir;
+  ReportOptions o;
+  o.out = dir.file("report");
+  o.learners = "td_value_iteration,sarsa";
+  std::ostringstream log;
+  EXPECT_THROW(run_report(o, log), InputError);
+  o.learners = "q_learning";
+  o.resume = true;
+  try {
+    run_report(o, log);
+    FAIL() << "--resume of an empty directory ran";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds no report runs"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out));
 }
 
 TEST(Report, UnknownExperimentIsRefusedBeforeAnyWork) {

@@ -226,9 +226,9 @@ TEST(TrainResume, ReportStopsOnCtrlCAndTheSameCommandContinues) {
   ScratchDir dir;
   const std::string out = dir.file("report");
   const std::vector<std::string> args = {SSLRL_BINARY, "report", "--experiments", "exp1", "--out", out,
-                                         "--episodes", "20000", "--test-episodes", "20", "--no-figures",
-                                         "--trajectories", "0"};
-  const std::string model = out + "/runs/exp1_stationary_ball/model.sslrl";
+                                         "--learners", "td_value_iteration", "--episodes", "20000",
+                                         "--test-episodes", "20", "--no-figures", "--trajectories", "0"};
+  const std::string model = out + "/runs/exp1_stationary_ball/td_value_iteration/seed-1/model.sslrl";
   {
     Child c(args, dir.file("out.txt"), dir.file("err.txt"));
     ASSERT_TRUE(wait_for_checkpoint(c, model, 500));

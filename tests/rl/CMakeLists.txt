@@ -12,6 +12,7 @@ sslrl_add_test_suite(rl_tests
     environment_test.cpp
     chain_env_test.cpp
     learner_test.cpp
+    distributed_learner_test.cpp
     td_value_iteration_test.cpp
     q_learning_test.cpp
     td_evaluation_test.cpp

@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "rl/rng.hpp"
@@ -318,6 +321,247 @@ TEST(Backprop, GradientsAndTrainingAreBitIdenticalForAnyThreadCount) {
     for (std::size_t k = 0; k < gi.size(); ++k) g_row[k] += gi[k] / 300.0;
   }
   for (std::size_t k = 0; k < g1.size(); ++k) EXPECT_NEAR(g1[k], g_row[k], 1e-12) << k;
+}
+
+// --- One-hot masks (Q-learning's samples: each row trains the output of its action) ---
+
+// A mask with one 1 per row, in a uniformly drawn column.
+RowMatrix one_hot_mask(int rows, int cols, Rng& r) {
+  RowMatrix m = RowMatrix::Zero(rows, cols);
+  for (int i = 0; i < rows; ++i) m(i, r.below(cols)) = 1.0;
+  return m;
+}
+
+// The mean loss and gradient of `mask` by the dense path, also for a one-hot mask: the dense
+// path on 4 * mask (never one-hot), divided by 4. Both steps are exact in binary floating
+// point (the loss and gradient are linear in the mask; a power of two scales every rounding
+// alike), so these are the bits the dense path gives on `mask` itself.
+double dense_masked(Backprop& bp, const Mlp& m, const RowMatrix& x, const RowMatrix& t,
+                    const RowMatrix& mask, std::vector<double>& grad) {
+  const RowMatrix four = 4.0 * mask;
+  const double loss = bp.compute_gradients(m, x, t, four) / 4.0;
+  grad = bp.gradients().flat();
+  for (double& g : grad) g /= 4.0;
+  return loss;
+}
+
+bool all_finite(const std::vector<double>& v) {
+  for (const double x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+struct OneHotCase {
+  std::vector<int> hidden;
+  OutputActivation output;
+};
+
+class BackpropOneHot : public ::testing::TestWithParam<OneHotCase> {};
+
+// 150 rows (two whole chunks and a short one) of a 6-...-9 network: the one-hot path's loss
+// and gradient are the dense masked path's to rounding, and the loss is 1/(2N) sum over the
+// rows of (t - y)^2 at the trained output.
+TEST_P(BackpropOneHot, OneHotGradientsEqualTheDenseMaskedPath) {
+  const OneHotCase& oc = GetParam();
+  Rng r(static_cast<std::uint64_t>(oc.hidden.size()) * 7 +
+        (oc.output == OutputActivation::kSigmoid ? 1 : 0));
+  const MlpShape shape{.inputs = 6, .hidden = oc.hidden, .outputs = 9, .c = 1.3, .output = oc.output};
+  Mlp m(shape, r.next());
+  for (int l = 0; l < m.num_layers(); ++l) m.weights(l) *= 2.0;
+  const RowMatrix x = random_matrix(150, 6, -1.5, 1.5, r);
+  const RowMatrix t = random_matrix(150, 9, -0.5, 1.5, r);  // the untrained entries too
+  const RowMatrix mask = one_hot_mask(150, 9, r);
+
+  Backprop bp(shape);
+  const double loss = bp.compute_gradients(m, x, t, mask);
+  const std::vector<double> g = bp.gradients().flat();
+  std::vector<double> g_dense;
+  const double loss_dense = dense_masked(bp, m, x, t, mask, g_dense);
+
+  ASSERT_EQ(g.size(), g_dense.size());
+  double g_max = 0.0;
+  for (const double v : g_dense) g_max = std::max(g_max, std::abs(v));
+  ASSERT_GT(g_max, 1e-3);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    // Relative, with a floor far below the gradient's scale for entries that nearly cancel.
+    EXPECT_NEAR(g[k], g_dense[k], 1e-12 * std::max(std::abs(g_dense[k]), 1e-3 * g_max)) << k;
+  }
+  EXPECT_NEAR(loss, loss_dense, 1e-12 * loss_dense);
+  const Eigen::MatrixXd y = m.forward(x);
+  double expected = 0.0;
+  for (int i = 0; i < 150; ++i) {
+    for (int k = 0; k < 9; ++k) expected += mask(i, k) * std::pow(t(i, k) - y(i, k), 2);
+  }
+  expected /= 2.0 * 150.0;
+  EXPECT_NEAR(loss, expected, 1e-12 * expected);
+  // The same through a training step: one full-batch update from each path.
+  Mlp a = m, b = m;
+  Backprop bp_a(shape), bp_b(shape);
+  bp_a.batch_update(a, x, t, mask, 0.5);
+  bp_b.batch_update(b, x, t, 4.0 * mask, 0.5 / 4.0);
+  const std::vector<double> pa = a.parameters(), pb = b.parameters();
+  for (std::size_t k = 0; k < pa.size(); ++k) EXPECT_NEAR(pa[k], pb[k], 1e-12 * (1.0 + std::abs(pb[k]))) << k;
+}
+
+// The one-hot path's gradient against central differences of the masked loss it reports.
+TEST_P(BackpropOneHot, OneHotGradientsMatchFiniteDifferencesOfTheMaskedLoss) {
+  const OneHotCase& oc = GetParam();
+  Rng r(100 + static_cast<std::uint64_t>(oc.hidden.size()) * 7 +
+        (oc.output == OutputActivation::kSigmoid ? 1 : 0));
+  const MlpShape shape{.inputs = 4, .hidden = oc.hidden, .outputs = 5, .c = 0.8, .output = oc.output};
+  Mlp m(shape, r.next());
+  for (int l = 0; l < m.num_layers(); ++l) m.weights(l) *= 2.0;
+  const RowMatrix x = random_matrix(70, 4, -2.0, 2.0, r);
+  const RowMatrix t = random_matrix(70, 5, 0.0, 1.0, r);
+  const RowMatrix mask = one_hot_mask(70, 5, r);
+  Backprop bp(shape);
+  bp.compute_gradients(m, x, t, mask);
+  const std::vector<double> analytic = bp.gradients().flat();
+  std::vector<double> p = m.parameters();
+  const double h = 1e-5;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double keep = p[k];
+    p[k] = keep + h;
+    m.set_parameters(p);
+    const double up = bp.compute_gradients(m, x, t, mask);
+    p[k] = keep - h;
+    m.set_parameters(p);
+    const double down = bp.compute_gradients(m, x, t, mask);
+    p[k] = keep;
+    m.set_parameters(p);
+    EXPECT_NEAR(analytic[k], (up - down) / (2.0 * h), 1e-8) << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Networks, BackpropOneHot,
+                         ::testing::Values(OneHotCase{{}, OutputActivation::kLinear},
+                                           OneHotCase{{}, OutputActivation::kSigmoid},
+                                           OneHotCase{{7}, OutputActivation::kLinear},
+                                           OneHotCase{{7}, OutputActivation::kSigmoid},
+                                           OneHotCase{{6, 4}, OutputActivation::kLinear},
+                                           OneHotCase{{6, 4}, OutputActivation::kSigmoid}),
+                         [](const ::testing::TestParamInfo<OneHotCase>& p) {
+                           return fmt::format("hidden_{}_{}",
+                                              p.param.hidden.empty() ? std::string("none")
+                                                                     : fmt::format("{}", fmt::join(p.param.hidden, "_")),
+                                              to_string(p.param.output));
+                         });
+
+// The determinism contract on the one-hot path: a gradient over 300 rows, mini-batch, full
+// batch (with momentum) and sequential training, the same bits on 1, 2 and 3 threads. The
+// untrained targets are NaN: the one-hot path never reads them, so finite results show that
+// every mode took it (the dense path multiplies them by the mask's 0 and gets NaN).
+TEST(Backprop, OneHotGradientsAndTrainingAreBitIdenticalForAnyThreadCount) {
+  const MlpShape shape{.inputs = 5, .hidden = {12}, .outputs = 7, .output = OutputActivation::kSigmoid};
+  Rng r(12);
+  const RowMatrix x = random_matrix(300, 5, -1.0, 1.0, r);
+  const RowMatrix mask = one_hot_mask(300, 7, r);
+  RowMatrix t = random_matrix(300, 7, 0.0, 1.0, r);
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    if (mask.data()[i] == 0.0) t.data()[i] = std::numeric_limits<double>::quiet_NaN();
+  }
+  const Mlp start(shape, 6);
+  struct Result {
+    std::vector<double> grad, minibatch, full, sequential;
+    double loss = 0.0;
+  };
+  auto run = [&](int threads) {
+    std::optional<ThreadPool> pool;
+    Backprop bp(shape);
+    if (threads > 1) {
+      pool.emplace(threads);
+      bp.set_thread_pool(&*pool);
+    }
+    Result res;
+    res.loss = bp.compute_gradients(start, x, t, mask);
+    res.grad = bp.gradients().flat();
+    Mlp m = start;
+    Rng shuffle(3);
+    bp.train(m, x, t, mask, {.mode = BackpropMode::kBatch, .minibatch = 200, .epochs = 3}, 0.5, shuffle);
+    res.minibatch = m.parameters();
+    m = start;
+    bp.reset_momentum();
+    bp.train(m, x, t, mask, {.mode = BackpropMode::kBatch, .epochs = 3, .momentum = 0.5}, 0.5, shuffle);
+    res.full = m.parameters();
+    m = start;
+    bp.reset_momentum();
+    bp.train(m, x, t, mask, {.mode = BackpropMode::kSequential, .epochs = 1}, 0.1, shuffle);
+    res.sequential = m.parameters();
+    return res;
+  };
+  const Result r1 = run(1), r2 = run(2), r3 = run(3);
+  for (const Result* other : {&r2, &r3}) {
+    EXPECT_EQ(r1.loss, other->loss);
+    EXPECT_EQ(r1.grad, other->grad);
+    EXPECT_EQ(r1.minibatch, other->minibatch);
+    EXPECT_EQ(r1.full, other->full);
+    EXPECT_EQ(r1.sequential, other->sequential);
+  }
+  EXPECT_TRUE(std::isfinite(r1.loss));
+  EXPECT_TRUE(all_finite(r1.grad));
+  EXPECT_TRUE(all_finite(r1.minibatch));
+  EXPECT_TRUE(all_finite(r1.full));
+  EXPECT_TRUE(all_finite(r1.sequential));
+  EXPECT_NE(r1.minibatch, start.parameters());
+  EXPECT_NE(r1.full, start.parameters());
+  EXPECT_NE(r1.sequential, start.parameters());
+}
+
+// A mask that is one-hot but for one row (two 1s, a 0.5, no 1 at all, a 2) goes the dense
+// way for the whole call: the NaN targets of the untrained outputs reach the gradient there
+// (NaN * 0), while without them the gradient is the dense result, the same bits as the dense
+// path's on 4 times the mask, divided by 4. A -0.0 counts as a 0.
+TEST(Backprop, MaskThatIsNotOneHotTakesTheDensePath) {
+  const MlpShape shape{.inputs = 3, .hidden = {5}, .outputs = 4, .output = OutputActivation::kLinear};
+  Rng r(21);
+  const Mlp m(shape, 2);
+  const RowMatrix x = random_matrix(130, 3, -1.0, 1.0, r);
+  const RowMatrix t = random_matrix(130, 4, 0.0, 1.0, r);
+  const RowMatrix one_hot = one_hot_mask(130, 4, r);
+  RowMatrix t_nan = t;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    if (one_hot.data()[i] == 0.0) t_nan.data()[i] = std::numeric_limits<double>::quiet_NaN();
+  }
+  Backprop bp(shape);
+  bp.compute_gradients(m, x, t_nan, one_hot);
+  EXPECT_TRUE(all_finite(bp.gradients().flat())) << "one-hot: the untrained targets are not read";
+  RowMatrix negative_zero = one_hot;
+  for (Eigen::Index i = 0; i < negative_zero.size(); ++i) {
+    if (negative_zero.data()[i] == 0.0) negative_zero.data()[i] = -0.0;
+  }
+  bp.compute_gradients(m, x, t_nan, negative_zero);
+  EXPECT_TRUE(all_finite(bp.gradients().flat())) << "-0.0 is a 0";
+
+  struct Variant {
+    const char* name;
+    int row;
+    std::vector<double> values;
+  };
+  const std::vector<Variant> variants = {{"two 1s", 100, {1, 0, 1, 0}},
+                                         {"a 0.5", 3, {0, 0.5, 0, 0}},
+                                         {"no 1", 64, {0, 0, 0, 0}},
+                                         {"a 2", 129, {0, 0, 0, 2}}};
+  for (const Variant& v : variants) {
+    RowMatrix mask = one_hot;
+    for (int k = 0; k < 4; ++k) mask(v.row, k) = v.values[static_cast<std::size_t>(k)];
+    bp.compute_gradients(m, x, t_nan, mask);
+    EXPECT_FALSE(all_finite(bp.gradients().flat())) << v.name << ": not the dense path";
+    const double loss = bp.compute_gradients(m, x, t, mask);
+    const std::vector<double> g = bp.gradients().flat();
+    std::vector<double> g_dense;
+    EXPECT_EQ(loss, dense_masked(bp, m, x, t, mask, g_dense)) << v.name;
+    EXPECT_EQ(g, g_dense) << v.name;
+    // And full-batch training (train() looks at the whole mask once for all epochs; in
+    // mini-batches, those without the odd row are one-hot and take the one-hot path).
+    Mlp a = m, b = m;
+    Rng ra(4), rb(4);
+    const BackpropConfig cfg{.mode = BackpropMode::kBatch, .epochs = 3, .momentum = 0.5};
+    Backprop bp_a(shape), bp_b(shape);
+    bp_a.train(a, x, t, mask, cfg, 0.3, ra);
+    bp_b.train(b, x, t, 4.0 * mask, cfg, 0.3 / 4.0, rb);
+    EXPECT_TRUE(a == b) << v.name;
+  }
 }
 
 TEST(Backprop, RejectsMismatchedShapes) {

@@ -20,9 +20,11 @@ ViewerExperiment exp1() {
   x.title = "Experiment 1";
   x.test_seed = 2015;
   x.gamma = 0.95;
-  x.mlp.inputs = tasks::ShootTask::kNumBaseFeatures;
-  x.mlp.hidden = {6};
-  x.mlp.outputs = 1;
+  rl::MlpShape v;
+  v.inputs = tasks::ShootTask::kNumBaseFeatures;
+  v.hidden = {6};
+  v.outputs = 1;
+  x.mlp_shapes = {v};
   return x;
 }
 
@@ -181,7 +183,7 @@ TEST(LiveSession, PlacingTheBallMovesItAndOutsideTheFieldIsRefused) {
 TEST(LiveSession, ALearnedModelIsAPolicyToChoose) {
   FrameHub hub(100000);
   const ViewerExperiment x = exp1();
-  auto mlp = std::make_shared<const rl::Mlp>(x.mlp, 5);
+  auto mlp = std::make_shared<const rl::Mlp>(x.mlp_shapes.front(), 5);
   LiveSession live({x}, {{"learned", mlp}}, hub);
   EXPECT_EQ(live.catalog()["policies"], json({"handcoded", "random", "learned"}));
   ASSERT_EQ(live.control({{"policy", "learned"}}), "");

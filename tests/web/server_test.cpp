@@ -33,9 +33,11 @@ ViewerExperiment exp1() {
   ViewerExperiment x;
   x.name = "exp1";
   x.test_seed = 2015;
-  x.mlp.inputs = tasks::ShootTask::kNumBaseFeatures;
-  x.mlp.hidden = {6};
-  x.mlp.outputs = 1;
+  rl::MlpShape v;
+  v.inputs = tasks::ShootTask::kNumBaseFeatures;
+  v.hidden = {6};
+  v.outputs = 1;
+  x.mlp_shapes = {v};
   return x;
 }
 
@@ -310,7 +312,7 @@ TEST_F(ServerTest, DashboardFollowsTheRunDirectory) {
   // A model appears (training wrote its first checkpoint): the map is computed from it.
   rl::ModelInfo info;
   info.episodes = 200;
-  rl::save_model(dir.path() / "run/model.sslrl", rl::Mlp(x.mlp, 3), info);
+  rl::save_model(dir.path() / "run/model.sslrl", rl::Mlp(x.mlp_shapes.front(), 3), info);
   r = client_->Get("/api/run/value_map?vary=ball&x=0.5&y=0&heading=0&nx=10&ny=8");
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200) << r->body;
@@ -526,7 +528,7 @@ TEST_F(ServerTest, ValueMapsAreComputedOneAtATimeWithAShortQueueAndACache) {
   o.run = RunSource{dir.path() / "run", x};
   o.value_map_queue = 1;
   fs::create_directories(dir.path() / "run");
-  rl::save_model(dir.path() / "run/model.sslrl", rl::Mlp(x.mlp, 3), rl::ModelInfo{});
+  rl::save_model(dir.path() / "run/model.sslrl", rl::Mlp(x.mlp_shapes.front(), 3), rl::ModelInfo{});
   start(o);
   // 40 parallel 200 x 200 maps: before, they took the server from 14 MB to 481 MB and stalled
   // other requests for seconds. Now one is computed, one waits, the rest get 503 at once.
@@ -571,7 +573,7 @@ TEST_F(ServerTest, ValueMapsAreComputedOneAtATimeWithAShortQueueAndACache) {
   std::this_thread::sleep_for(20ms);
   rl::ModelInfo later;
   later.episodes = 500;
-  rl::save_model(dir.path() / "run/model.sslrl", rl::Mlp(x.mlp, 4), later);
+  rl::save_model(dir.path() / "run/model.sslrl", rl::Mlp(x.mlp_shapes.front(), 4), later);
   auto c = client_->Get(query);
   ASSERT_TRUE(c);
   EXPECT_EQ(c->get_header_value("X-Cache"), "miss");
