@@ -416,7 +416,7 @@ TrainResult train_as_worker(const ExperimentConfig& x, const TrainOptions& o, co
     const rl::TrainReport report = learner.train();
     if (report.stopped_early) {
       throw Interrupted(StopSignals::signal_number() ? StopSignals::signal_number() : SIGTERM,
-                        fmt::format("rank {} stopped with rank 0", group.rank()));
+                        "stopped after the same round as rank 0, which saved the checkpoint");
     }
     for (const std::string& name : o.eval_worlds) {
       const ExperimentConfig xw = in_world(x, load_world(name));
@@ -531,111 +531,127 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
     const double seconds_before = run.seconds;
     auto seconds = [&] {
       return seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  const double cpu_before = run.cpu_seconds - learner.cpu_seconds();
-  auto checkpoint = [&](const rl::Mlp& mlp) {
-    run.seconds = seconds();
-    run.cpu_seconds = cpu_before + learner.cpu_seconds();
-    rl::save_model(model_path, mlp, checkpoint_info(x, learner.export_state(), run));
-  };
-  std::int64_t last_checkpoint = start_episode;
-  rl::Callbacks cb;
-  cb.on_round = [&](const rl::Progress& p) {
-    bar.update(p, start_episode);
-    // A checkpoint every 500 episodes bounds what an interruption can lose.
-    if (p.episodes - last_checkpoint >= 500) {
-      checkpoint(*p.mlp);
-      last_checkpoint = p.episodes;
+    };
+    const double cpu_before = run.cpu_seconds - learner.cpu_seconds();
+    auto checkpoint = [&](const rl::Mlp& mlp) {
+      run.seconds = seconds();
+      run.cpu_seconds = cpu_before + learner.cpu_seconds();
+      rl::save_model(model_path, mlp, checkpoint_info(x, learner.export_state(), run));
+    };
+    std::int64_t last_checkpoint = start_episode;
+    rl::Callbacks cb;
+    cb.on_round = [&](const rl::Progress& p) {
+      bar.update(p, start_episode);
+      // A checkpoint every 500 episodes bounds what an interruption can lose.
+      if (p.episodes - last_checkpoint >= 500) {
+        checkpoint(*p.mlp);
+        last_checkpoint = p.episodes;
+      }
+    };
+    cb.on_evaluation = [&](const rl::EpisodeStats& s, const rl::Mlp& mlp) {
+      bar.evaluation(s, seconds());
+      run.metrics_rows.push_back(
+          metrics_row(s.after_episodes, learner.samples_collected(), seconds(), s, learner.progress().loss));
+      checkpoint(mlp);  // first the truth, then the file derived from it
+      write_metrics_file(metrics_path, metrics_header(), run.metrics_rows);
+      last_checkpoint = learner.episodes_done();
+    };
+    cb.stop_requested = [] { return StopSignals::requested(); };
+    const auto interrupted = [&](const std::string& what) {
+      const int sig = StopSignals::signal_number();
+      return Interrupted(sig, fmt::format("interrupted by {} {}; checkpoint {}\nsslrl: continue with: {}", signal_name(sig),
+                                          what, model_path.string(), resume_command(x, o, dir)));
+    };
+    rl::TrainReport report;
+    try {
+      report = learner.train(cb);
+    } catch (const rl::DivergenceError& e) {
+      bar.finish();
+      // The last finite network, as a plain model: after a diverged round the learner's state
+      // is not one a run could continue from (and it would diverge again the same way).
+      rl::save_model(model_path, learner.mlp(), model_info(x, learner.episodes_done(), learner.samples_collected()));
+      throw std::runtime_error(fmt::format("{} (the last finite network is kept in {})", e.what(), model_path.string()));
     }
-  };
-  cb.on_evaluation = [&](const rl::EpisodeStats& s, const rl::Mlp& mlp) {
-    bar.evaluation(s, seconds());
-    run.metrics_rows.push_back(
-        metrics_row(s.after_episodes, learner.samples_collected(), seconds(), s, learner.progress().loss));
-    checkpoint(mlp);  // first the truth, then the file derived from it
-    write_metrics_file(metrics_path, metrics_header(), run.metrics_rows);
-    last_checkpoint = learner.episodes_done();
-  };
-  cb.stop_requested = [] { return StopSignals::requested(); };
-  const auto interrupted = [&](const std::string& what) {
-    const int sig = StopSignals::signal_number();
-    return Interrupted(sig, fmt::format("interrupted by {} {}; checkpoint {}\nsslrl: continue with: {}", signal_name(sig),
-                                        what, model_path.string(), resume_command(x, o, dir)));
-  };
-  rl::TrainReport report;
-  try {
-    report = learner.train(cb);
-  } catch (const rl::DivergenceError& e) {
     bar.finish();
-    // The last finite network, as a plain model: after a diverged round the learner's state
-    // is not one a run could continue from (and it would diverge again the same way).
-    rl::save_model(model_path, learner.mlp(), model_info(x, learner.episodes_done(), learner.samples_collected()));
-    throw std::runtime_error(fmt::format("{} (the last finite network is kept in {})", e.what(), model_path.string()));
-  }
-  bar.finish();
-  checkpoint(learner.mlp());
-  if (report.stopped_early) {
-    throw interrupted(fmt::format("after episode {} of {}", learner.episodes_done(), x.learner.max_episodes));
-  }
-  const double train_seconds = seconds();
-  const double train_cpu_seconds = cpu_before + learner.cpu_seconds();
-  write_text_atomically(dir / kWeightsFile,
-                        rl::weights_markdown(learner.mlp(), model_info(x, learner.episodes_done(),
-                                                                       learner.samples_collected())));
-
-  out << fmt::format("trained {} episodes ({} samples) in {:.1f} s\n", learner.episodes_done(),
-                     learner.samples_collected(), train_seconds);
-  out << "evaluating on " << x.test_episodes << " test episodes (seed " << x.learner.test_seed
-      << ") in the worlds " << fmt::format("{}", fmt::join(o.eval_worlds, ", ")) << "\n";
-  const auto stop_if_requested = [&] {
-    if (StopSignals::requested()) throw interrupted("after training, during the final evaluation");
-  };
-  nlohmann::json worlds = nlohmann::json::object();
-  TrainResult result;
-  for (const std::string& name : o.eval_worlds) {
-    stop_if_requested();
-    const ExperimentConfig xw = in_world(x, load_world(name));
-    const tasks::ShootTask eval_task(xw.task);
-    WorldResult wr;
-    wr.world = xw.world;
-    wr.learned = evaluate_learned(xw, eval_task, learner.mlp(), x.test_episodes, x.learner.threads, group);
-    out << fmt::format("{:<10} ", xw.world) << summary_line("learned", wr.learned, task.is_pass()) << "\n";
-    nlohmann::json w = {{"learned", nlohmann::json::parse(summary_json(xw, "learned", wr.learned))}};
-    if (o.baseline) {
-      stop_if_requested();
-      wr.handcoded = evaluate_handcoded(xw, eval_task, x.test_episodes, x.learner.threads, group);
-      out << fmt::format("{:<10} ", xw.world) << summary_line("handcoded", *wr.handcoded, task.is_pass()) << "\n";
-      w["handcoded"] = nlohmann::json::parse(summary_json(xw, "handcoded", *wr.handcoded));
+    checkpoint(learner.mlp());
+    if (report.stopped_early) {
+      throw interrupted(fmt::format("after episode {} of {}", learner.episodes_done(), x.learner.max_episodes));
     }
-    worlds[xw.world] = std::move(w);
-    result.worlds.push_back(std::move(wr));
-  }
-  stop_if_requested();
-  const nlohmann::json eval = {{"worlds", worlds},
-                               {"training", {{"episodes", learner.episodes_done()},
-                                             {"samples", learner.samples_collected()},
-                                             {"seconds", train_seconds},
-                                             {"cpu_seconds", train_cpu_seconds},
-                                             {"algorithm", x.algorithm},
-                                             {"seed", x.learner.seed},
-                                             {"threads", x.learner.threads},
-                                             {"world", x.world},
-                                             {"randomized", randomized_keys(x.task)}}}};
-  write_text_atomically(dir / kEvalFile, eval.dump(2) + "\n");
-  // Finished: a later --resume refuses (nothing is left to do) unless the budget grows.
-  run.finished = true;
-  run.seconds = train_seconds;
-  run.cpu_seconds = train_cpu_seconds;
-  rl::save_model(model_path, learner.mlp(), checkpoint_info(x, learner.export_state(), run));
-  out << "report: " << (dir / kEvalFile).string() << ", learning curve " << metrics_path.string()
-      << ", model " << model_path.string() << "\n";
-  result.episodes = learner.episodes_done();
-  result.samples = learner.samples_collected();
-  result.seconds = train_seconds;
-  result.mlp = learner.mlp();
-  result.cpu_seconds = run.cpu_seconds;
-  result.predictions = x.algorithm == "q_learning" ? 0 : result.samples * task.num_actions();
-  return result;
+    const double train_seconds = seconds();
+    const double train_cpu_seconds = cpu_before + learner.cpu_seconds();
+    write_text_atomically(dir / kWeightsFile,
+                          rl::weights_markdown(learner.mlp(), model_info(x, learner.episodes_done(),
+                                                                         learner.samples_collected())));
+
+    out << fmt::format("trained {} episodes ({} samples) in {:.1f} s\n", learner.episodes_done(),
+                       learner.samples_collected(), train_seconds);
+    if (group) {
+      const rl::RoundCosts& c = learner.round_costs();
+      const double per = c.rounds > 0 ? 1.0 / static_cast<double>(c.rounds) : 0.0;
+      out << fmt::format("  on {} ranks, {} rounds: rank 0's rollouts {:.1f} s, back-propagation {:.1f} s, messages "
+                         "{:.1f} s; per round {:.1f} kB of samples gathered, {:.1f} kB of weights broadcast\n",
+                         group->size(), c.rounds, c.rollout_seconds, c.train_seconds, c.message_seconds,
+                         1e-3 * static_cast<double>(c.bytes_gathered) * per,
+                         1e-3 * static_cast<double>(c.bytes_broadcast) * per);
+    }
+    out << "evaluating on " << x.test_episodes << " test episodes (seed " << x.learner.test_seed
+        << ") in the worlds " << fmt::format("{}", fmt::join(o.eval_worlds, ", ")) << "\n";
+    const auto stop_if_requested = [&] {
+      if (StopSignals::requested()) throw interrupted("after training, during the final evaluation");
+    };
+    nlohmann::json worlds = nlohmann::json::object();
+    TrainResult result;
+    for (const std::string& name : o.eval_worlds) {
+      stop_if_requested();
+      const ExperimentConfig xw = in_world(x, load_world(name));
+      const tasks::ShootTask eval_task(xw.task);
+      WorldResult wr;
+      wr.world = xw.world;
+      wr.learned = evaluate_learned(xw, eval_task, learner.mlp(), x.test_episodes, x.learner.threads, group);
+      out << fmt::format("{:<10} ", xw.world) << summary_line("learned", wr.learned, task.is_pass()) << "\n";
+      nlohmann::json w = {{"learned", nlohmann::json::parse(summary_json(xw, "learned", wr.learned))}};
+      if (o.baseline) {
+        stop_if_requested();
+        wr.handcoded = evaluate_handcoded(xw, eval_task, x.test_episodes, x.learner.threads, group);
+        out << fmt::format("{:<10} ", xw.world) << summary_line("handcoded", *wr.handcoded, task.is_pass()) << "\n";
+        w["handcoded"] = nlohmann::json::parse(summary_json(xw, "handcoded", *wr.handcoded));
+      }
+      worlds[xw.world] = std::move(w);
+      result.worlds.push_back(std::move(wr));
+    }
+    stop_if_requested();
+    const nlohmann::json eval = {{"worlds", worlds},
+                                 {"training", {{"episodes", learner.episodes_done()},
+                                               {"samples", learner.samples_collected()},
+                                               {"seconds", train_seconds},
+                                               {"cpu_seconds", train_cpu_seconds},
+                                               {"ranks", group ? group->size() : 1},
+                                               {"rounds", learner.round_costs().rounds},
+                                               {"rollout_seconds", learner.round_costs().rollout_seconds},
+                                               {"train_seconds", learner.round_costs().train_seconds},
+                                               {"message_seconds", learner.round_costs().message_seconds},
+                                               {"bytes_gathered", learner.round_costs().bytes_gathered},
+                                               {"bytes_broadcast", learner.round_costs().bytes_broadcast},
+                                               {"algorithm", x.algorithm},
+                                               {"seed", x.learner.seed},
+                                               {"threads", x.learner.threads},
+                                               {"world", x.world},
+                                               {"randomized", randomized_keys(x.task)}}}};
+    write_text_atomically(dir / kEvalFile, eval.dump(2) + "\n");
+    // Finished: a later --resume refuses (nothing is left to do) unless the budget grows.
+    run.finished = true;
+    run.seconds = train_seconds;
+    run.cpu_seconds = train_cpu_seconds;
+    rl::save_model(model_path, learner.mlp(), checkpoint_info(x, learner.export_state(), run));
+    out << "report: " << (dir / kEvalFile).string() << ", learning curve " << metrics_path.string()
+        << ", model " << model_path.string() << "\n";
+    result.episodes = learner.episodes_done();
+    result.samples = learner.samples_collected();
+    result.seconds = train_seconds;
+    result.mlp = learner.mlp();
+    result.cpu_seconds = run.cpu_seconds;
+    result.predictions = x.algorithm == "q_learning" ? 0 : result.samples * task.num_actions();
+    return result;
   };
   if (x.algorithm == "q_learning") {
     rl::QLearning<tasks::ShootTask> learner(task, x.learner, std::move(initial), {}, start_episode);

@@ -274,6 +274,17 @@ struct LearnerState {
   std::optional<EpisodeStats> last_evaluation;
 };
 
+// Where a learner's rounds spent their time (wall clock, s) and what they sent between ranks:
+// for docs/scaling.md's cost model. Counted since construction, on every rank.
+struct RoundCosts {
+  std::int64_t rounds = 0;
+  double rollout_seconds = 0.0;   // this rank's episodes
+  double message_seconds = 0.0;   // gathering samples and broadcasting weights, waits included
+  double train_seconds = 0.0;     // merge and back-propagation (rank 0)
+  std::uint64_t bytes_gathered = 0;   // samples received (rank 0) or sent (others)
+  std::uint64_t bytes_broadcast = 0;  // weights sent (rank 0) or received (others)
+};
+
 struct Callbacks {
   std::function<void(const Progress&)> on_round;                       // after every round
   std::function<void(const EpisodeStats&, const Mlp&)> on_evaluation;  // e.g. checkpoint
@@ -334,6 +345,7 @@ class Learner {
   const ReplayBuffer& replay() const { return replay_; }
   const std::vector<std::uint64_t>& test_seeds() const { return test_seeds_; }
   const std::optional<EpisodeStats>& last_evaluation() const { return last_eval_; }
+  const RoundCosts& round_costs() const { return costs_; }
 
   // For checkpoints: export_state() after a round (or in a callback), import_state() on a
   // learner constructed with the same environment, config and the checkpoint's network.
@@ -382,10 +394,11 @@ class Learner {
     const std::int64_t first = episodes_;
     const int n = static_cast<int>(
         std::min<std::int64_t>(config_.episodes_per_round, config_.max_episodes - first));
+    ++costs_.rounds;
     if (group_) {
       if (!distributed_rollouts(first, n)) return true;  // not rank 0: the weights came back
       try {
-        merge_and_train(first, n);
+        timed(costs_.train_seconds, [&] { merge_and_train(first, n); });
       } catch (const DivergenceError& e) {
         send_round_result(e.what());
         throw;
@@ -393,15 +406,24 @@ class Learner {
       send_round_result({});
       return true;
     }
-    pool_.parallel_for(n, [&](int j, int w) {
-      const auto k = static_cast<std::size_t>(j);
-      rollout(first + j, workers_[static_cast<std::size_t>(w)], sinks_[k], records_[k]);
+    timed(costs_.rollout_seconds, [&] {
+      pool_.parallel_for(n, [&](int j, int w) {
+        const auto k = static_cast<std::size_t>(j);
+        rollout(first + j, workers_[static_cast<std::size_t>(w)], sinks_[k], records_[k]);
+      });
     });
-    merge_and_train(first, n);
+    timed(costs_.train_seconds, [&] { merge_and_train(first, n); });
     return true;
   }
 
  private:
+  template <class F>
+  static void timed(double& total, F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
   // Rank 0 merges the round's samples in episode order and trains.
   void merge_and_train(std::int64_t first, int n) {
 
@@ -453,9 +475,11 @@ class Learner {
     const int size = group_->size(), rank = group_->rank();
     std::vector<int> mine;
     for (int j = rank; j < n; j += size) mine.push_back(j);
-    pool_.parallel_for(static_cast<int>(mine.size()), [&](int i, int w) {
-      const auto k = static_cast<std::size_t>(mine[static_cast<std::size_t>(i)]);
-      rollout(first + static_cast<std::int64_t>(k), workers_[static_cast<std::size_t>(w)], sinks_[k], records_[k]);
+    timed(costs_.rollout_seconds, [&] {
+      pool_.parallel_for(static_cast<int>(mine.size()), [&](int i, int w) {
+        const auto k = static_cast<std::size_t>(mine[static_cast<std::size_t>(i)]);
+        rollout(first + static_cast<std::int64_t>(k), workers_[static_cast<std::size_t>(w)], sinks_[k], records_[k]);
+      });
     });
     ByteWriter out;
     if (rank != 0) {
@@ -467,11 +491,14 @@ class Learner {
         out.put(records_[k]);
       }
     }
-    std::vector<std::vector<std::uint8_t>> all = group_->gather_to_root(std::move(out.bytes()));
+    costs_.bytes_gathered += out.bytes().size();
+    std::vector<std::vector<std::uint8_t>> all;
+    timed(costs_.message_seconds, [&] { all = group_->gather_to_root(std::move(out.bytes())); });
     if (rank != 0) {
-      receive_round_result();
+      timed(costs_.message_seconds, [&] { receive_round_result(); });
       return false;
     }
+    for (const auto& b : all) costs_.bytes_gathered += b.size();
     for (int r = 1; r < size; ++r) {
       ByteReader in(all[static_cast<std::size_t>(r)]);
       const auto count = in.get<std::uint64_t>();
@@ -496,11 +523,13 @@ class Learner {
     w.put(loss_);
     w.put(eta_);
     w.put_span(std::span<const double>(mlp_.parameters()));
-    group_->broadcast(w.bytes());
+    costs_.bytes_broadcast += w.bytes().size();
+    timed(costs_.message_seconds, [&] { group_->broadcast(w.bytes()); });
   }
   void receive_round_result() {
     std::vector<std::uint8_t> bytes;
     group_->broadcast(bytes);
+    costs_.bytes_broadcast += bytes.size();
     ByteReader r(bytes);
     const std::string error = r.get_string();
     episodes_ = r.get<std::int64_t>();
@@ -712,6 +741,7 @@ class Learner {
   Mlp backup_;
   bool failed_ = false;
   const Group* group_ = nullptr;
+  RoundCosts costs_;
 };
 
 }  // namespace sslrl::rl

@@ -40,7 +40,7 @@ mpi -np 2 "$sslrl" "${report[@]}" --out rep2 --threads 1
 # Everything but the wall and CPU seconds (the last columns but one and two).
 rates() { awk -F, 'BEGIN{OFS=","} {NF-=3; print}' "$1/results.csv"; }
 cmp <(rates rep1) <(rates rep2) || fail "the report on 2 ranks differs from one process"
-cmp rep1/summary.csv rep2/summary.csv || fail "the seed statistics on 2 ranks differ"
+cmp <(cut -d, -f1-17 rep1/summary.csv) <(cut -d, -f1-17 rep2/summary.csv) || fail "the seed statistics on 2 ranks differ"
 
 echo "== a rank that dies ends the job; --resume continues"
 set +e
