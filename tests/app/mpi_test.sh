@@ -64,7 +64,7 @@ wait "$job"
 code=$?
 set -e
 [ "$code" != 0 ] || fail "the job went on without rank 1"
-grep -Eiq "signal 9|killed|exited" killed.err || fail "no message says a rank died: $(cat killed.err)"
+grep -Eiq "signal 9|killed|exited|abort" killed.err || fail "no message says a rank died: $(cat killed.err)"
 saved=$(grep -c . killed/metrics.csv || true)
 "$sslrl" train --episodes 3000 --out killed --threads 2 --quiet --resume > resumed.log \
   || fail "--resume after the lost rank failed: $(cat resumed.log)"
