@@ -99,6 +99,26 @@ struct Row {
     }
     return out;
   }
+  // A learner's training figures, means over its seeds.
+  struct Means {
+    double episodes = 0, samples = 0, predictions = 0, cpu_seconds = 0, seconds = 0;
+    bool reused = false;  // any seed
+  };
+  Means means(std::string_view learner) const {
+    Means m;
+    const auto mine = of(learner);
+    for (const LearnerRun* run : mine) {
+      m.episodes += static_cast<double>(run->episodes);
+      m.samples += static_cast<double>(run->samples);
+      m.predictions += static_cast<double>(run->predictions);
+      m.cpu_seconds += run->cpu_seconds;
+      m.seconds += run->seconds;
+      m.reused = m.reused || run->reused;
+    }
+    const double k = mine.empty() ? 1.0 : static_cast<double>(mine.size());
+    for (double* v : {&m.episodes, &m.samples, &m.predictions, &m.cpu_seconds, &m.seconds}) *v /= k;
+    return m;
+  }
   std::vector<tasks::EvaluationSummary> rates(std::string_view learner, std::size_t world) const {
     std::vector<tasks::EvaluationSummary> out;
     for (const LearnerRun* r : of(learner)) out.push_back(r->worlds[world]);
@@ -308,17 +328,11 @@ std::string summary_csv(const std::vector<Row>& rows, std::span<const std::strin
         if (runs.empty()) continue;
         const SeedSummary s = summarize_seeds(runs);
         const SeedComparison c = compare_seeds(runs, r.base.handcoded[w]);
-        double samples = 0, predictions = 0, cpu = 0;
-        for (const LearnerRun* run : r.of(l)) {
-          samples += static_cast<double>(run->samples);
-          predictions += static_cast<double>(run->predictions);
-          cpu += run->cpu_seconds;
-        }
-        const double k = static_cast<double>(runs.size());
+        const Row::Means m = r.means(l);
         csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.0f},{:.0f},{:.1f}\n",
                            r.id, kReportWorlds[w], l, s.seeds, s.mean, s.min, s.max, s.lo, s.hi,
                            r.base.handcoded[w].success_rate(), c.difference, c.lo, c.hi, c.verdict,
-                           r.base.untrained.at(l)[w].success_rate(), samples / k, predictions / k, cpu / k);
+                           r.base.untrained.at(l)[w].success_rate(), m.samples, m.predictions, m.cpu_seconds);
       }
     }
   }
@@ -374,8 +388,8 @@ std::string conclusions(const std::vector<Row>& rows, std::span<const std::strin
         if (ra.empty() || rb.empty()) continue;
         const SeedComparison c = compare_seed_sets(ra, rb);
         (c.verdict == "better" ? a_better : c.verdict == "worse" ? b_better : same)++;
-        for (const LearnerRun* run : r.of(a)) cpu_a += run->cpu_seconds / static_cast<double>(ra.size());
-        for (const LearnerRun* run : r.of(b)) cpu_b += run->cpu_seconds / static_cast<double>(rb.size());
+        cpu_a += r.means(a).cpu_seconds;
+        cpu_b += r.means(b).cpu_seconds;
       }
       md += fmt::format("- {} against {} (realistic, the same episode budget): {} better in {}, {} better in {}, "
                         "indistinguishable in {}; training CPU time per seed, summed over the experiments: {:.0f} s "
@@ -451,21 +465,10 @@ std::string results_md(const std::vector<Row>& rows, std::span<const std::string
   md += "| experiment | learner | episodes | decisions (samples) | model predictions | CPU s | wall s |\n|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows) {
     for (const std::string& l : learners) {
-      const auto runs = r.of(l);
-      if (runs.empty()) continue;
-      double eps = 0, samples = 0, pred = 0, cpu = 0, wall = 0;
-      bool reused = false;
-      for (const LearnerRun* run : runs) {
-        eps += static_cast<double>(run->episodes);
-        samples += static_cast<double>(run->samples);
-        pred += static_cast<double>(run->predictions);
-        cpu += run->cpu_seconds;
-        wall += run->seconds;
-        reused = reused || run->reused;
-      }
-      const double k = static_cast<double>(runs.size());
-      md += fmt::format("| {} | {} | {:.0f} | {:.0f} | {:.0f} | {:.1f} | {:.1f}{} |\n", r.id, short_name(l), eps / k,
-                        samples / k, pred / k, cpu / k, wall / k, reused ? " (reused)" : "");
+      if (r.of(l).empty()) continue;
+      const Row::Means m = r.means(l);
+      md += fmt::format("| {} | {} | {:.0f} | {:.0f} | {:.0f} | {:.1f} | {:.1f}{} |\n", r.id, short_name(l), m.episodes,
+                        m.samples, m.predictions, m.cpu_seconds, m.seconds, m.reused ? " (reused)" : "");
     }
   }
   md += "\n## The first baseline\n\n| experiment | first hand-coded baseline (5 m/s, no hysteresis), realistic |\n|---|---|\n";
@@ -522,15 +525,11 @@ section{margin-top:2em;border-top:2px solid #ddd}
         const auto runs = r.rates(l, w);
         if (runs.empty()) continue;
         const SeedComparison c = compare_seeds(runs, r.base.handcoded[w]);
-        double eps = 0, cpu = 0;
-        for (const LearnerRun* run : r.of(l)) {
-          eps += static_cast<double>(run->episodes) / static_cast<double>(runs.size());
-          cpu += run->cpu_seconds / static_cast<double>(runs.size());
-        }
+        const Row::Means m = r.means(l);
         h += fmt::format("<tr><td><a href=\"#{0}\">{1}</a></td><td>{2}</td><td>{3}</td><td>{4}</td>"
                          "<td class=\"{5}\">{6}</td><td>{7}</td><td>{8}</td><td>{9:.0f} episodes, {10:.0f} CPU s</td></tr>\n",
                          r.id, html_escape(r.title), kReportWorlds[w], short_name(l), seeds_cell(runs), c.verdict,
-                         verdict_cell(c), rate_cell(r.base.handcoded[w]), rate_cell(r.base.untrained.at(l)[w]), eps, cpu);
+                         verdict_cell(c), rate_cell(r.base.handcoded[w]), rate_cell(r.base.untrained.at(l)[w]), m.episodes, m.cpu_seconds);
       }
     }
   }

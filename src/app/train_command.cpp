@@ -205,27 +205,7 @@ std::vector<tasks::EpisodeResult> play_episodes(const tasks::ShootTask& task, st
                                                 const std::function<tasks::Stepper()>& make_stepper,
                                                 rl::ThreadPool& pool, const Group* group) {
   if (!group || group->size() == 1) return tasks::run_episodes(task, seeds, make_stepper, pool);
-  const auto size = static_cast<std::size_t>(group->size()), rank = static_cast<std::size_t>(group->rank());
-  std::vector<std::uint64_t> mine;
-  for (std::size_t i = rank; i < seeds.size(); i += size) mine.push_back(seeds[i]);
-  std::vector<tasks::EpisodeResult> own = tasks::run_episodes(task, mine, make_stepper, pool);
-  ByteWriter w;
-  w.put_span(std::span<const tasks::EpisodeResult>(own));
-  const auto all = group->gather_to_root(std::move(w.bytes()));
-  if (rank != 0) return {};
-  std::vector<std::vector<tasks::EpisodeResult>> by_rank(size);
-  by_rank[0] = std::move(own);
-  for (std::size_t r = 1; r < size; ++r) {
-    ByteReader in(all[r]);
-    by_rank[r] = in.get_vector<tasks::EpisodeResult>();
-  }
-  std::vector<tasks::EpisodeResult> out;
-  for (std::size_t i = 0; i < seeds.size(); ++i) {
-    const auto& from = by_rank[i % size];
-    if (i / size >= from.size()) throw std::runtime_error("evaluation: a rank sent too few episodes");
-    out.push_back(from[i / size]);
-  }
-  return out;
+  return gather_dealt(*group, tasks::run_episodes(task, my_share(*group, seeds), make_stepper, pool), seeds.size());
 }
 }  // namespace
 
@@ -650,7 +630,6 @@ TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::o
     result.seconds = train_seconds;
     result.mlp = learner.mlp();
     result.cpu_seconds = run.cpu_seconds;
-    result.predictions = x.algorithm == "q_learning" ? 0 : result.samples * task.num_actions();
     return result;
   };
   if (x.algorithm == "q_learning") {

@@ -59,7 +59,6 @@ struct TrainResult {
   std::int64_t samples = 0;
   double seconds = 0.0;        // training wall time
   double cpu_seconds = 0.0;    // training CPU time, all threads
-  std::int64_t predictions = 0;  // steps of the agent's model in the look-ahead (0 for Q-learning)
   rl::Mlp mlp;                 // the final model
 };
 

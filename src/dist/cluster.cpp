@@ -138,17 +138,4 @@ void Cluster::abort(int code) const {
   std::exit(code);
 }
 
-std::string Cluster::library_version() {
-#ifdef SSLRL_HAVE_MPI
-  char text[MPI_MAX_LIBRARY_VERSION_STRING];
-  int len = 0;
-  MPI_Get_library_version(text, &len);
-  std::string v(text, static_cast<std::size_t>(len));
-  if (const auto nl = v.find_first_of("\n,"); nl != std::string::npos) v.resize(nl);
-  return v;
-#else
-  return {};
-#endif
-}
-
 }  // namespace sslrl::dist

@@ -29,8 +29,6 @@ class Cluster final : public Group {
   // Ends the whole job with `code` (after this rank's message is printed by the caller).
   // Without MPI: std::exit(code).
   [[noreturn]] void abort(int code) const;
-  // "Open MPI v4.1.4 ..." or "" in a build without MPI.
-  static std::string library_version();
   // Whether the environment says an MPI launcher started this process (and with how many).
   static int launcher_size();
 

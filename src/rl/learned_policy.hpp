@@ -8,7 +8,6 @@
 
 #include <optional>
 #include <stdexcept>
-#include <string_view>
 
 #include "rl/environment.hpp"
 #include "rl/mlp.hpp"
@@ -16,14 +15,6 @@
 #include "rl/td_value_iteration.hpp"
 
 namespace sslrl::rl {
-
-// The learner a network of `outputs` outputs belongs to in an environment of `actions`
-// actions: "td_value_iteration" (1 output), "q_learning" (|A| outputs), or empty (neither).
-inline std::string_view learner_of_outputs(int outputs, int actions) {
-  if (outputs == 1) return "td_value_iteration";
-  if (outputs == actions) return "q_learning";
-  return {};
-}
 
 template <Environment E>
 class LearnedPolicy {

@@ -174,11 +174,11 @@ EpisodeRecord run_episode(const E& env, Policy& policy, std::uint64_t seed, int 
   return rec;
 }
 
-// Runs one episode per seed on the pool, one policy object per worker from make_policy(),
-// and summarises them in seed order (so the result is independent of the thread count).
+// Runs one episode per seed on the pool, one policy object per worker from make_policy(); the
+// records in seed order.
 template <Environment E, class MakePolicy>
-EpisodeStats evaluate(const E& env, MakePolicy&& make_policy, std::span<const std::uint64_t> seeds,
-                      int max_steps, ThreadPool& pool) {
+std::vector<EpisodeRecord> play_episodes(const E& env, MakePolicy&& make_policy, std::span<const std::uint64_t> seeds,
+                                         int max_steps, ThreadPool& pool) {
   using Policy = std::invoke_result_t<MakePolicy&>;
   std::vector<Policy> policies;
   policies.reserve(static_cast<std::size_t>(pool.size()));
@@ -188,8 +188,15 @@ EpisodeStats evaluate(const E& env, MakePolicy&& make_policy, std::span<const st
     const auto k = static_cast<std::size_t>(i);
     records[k] = run_episode(env, policies[static_cast<std::size_t>(w)], seeds[k], max_steps);
   });
+  return records;
+}
+
+// The same, summarised in seed order (so the result is independent of the thread count).
+template <Environment E, class MakePolicy>
+EpisodeStats evaluate(const E& env, MakePolicy&& make_policy, std::span<const std::uint64_t> seeds,
+                      int max_steps, ThreadPool& pool) {
   EpisodeStats stats;
-  for (const auto& r : records) stats.add(r);
+  for (const auto& r : play_episodes(env, std::forward<MakePolicy>(make_policy), seeds, max_steps, pool)) stats.add(r);
   return stats;
 }
 template <Environment E, class MakePolicy>
@@ -586,29 +593,10 @@ class Learner {
           env_, [&] { return algo_.make_greedy_policy(env_, mlp_, config_.gamma); }, test_seeds_,
           config_.max_steps_per_episode, pool_);
     } else {
-      const int size = group_->size(), rank = group_->rank();
-      std::vector<std::uint64_t> mine;
-      for (std::size_t i = static_cast<std::size_t>(rank); i < test_seeds_.size(); i += static_cast<std::size_t>(size)) {
-        mine.push_back(test_seeds_[i]);
-      }
-      std::vector<EpisodeRecord> records = run_episodes_on_pool(mine);
-      ByteWriter w;
-      w.put_span(std::span<const EpisodeRecord>(records));
-      const auto all = group_->gather_to_root(std::move(w.bytes()));
-      if (rank == 0) {
-        std::vector<std::vector<EpisodeRecord>> by_rank(static_cast<std::size_t>(size));
-        by_rank[0] = std::move(records);
-        for (int r = 1; r < size; ++r) {
-          ByteReader in(all[static_cast<std::size_t>(r)]);
-          by_rank[static_cast<std::size_t>(r)] = in.get_vector<EpisodeRecord>();
-        }
-        for (std::size_t i = 0; i < test_seeds_.size(); ++i) {
-          const auto& from = by_rank[i % static_cast<std::size_t>(size)];
-          const std::size_t at = i / static_cast<std::size_t>(size);
-          if (at >= from.size()) throw std::runtime_error("evaluation: a rank sent too few episodes");
-          s.add(from[at]);
-        }
-      }
+      const std::vector<std::uint64_t> mine = my_share(*group_, std::span<const std::uint64_t>(test_seeds_));
+      const auto greedy = [&] { return algo_.make_greedy_policy(env_, mlp_, config_.gamma); };
+      std::vector<EpisodeRecord> own = play_episodes(env_, greedy, mine, config_.max_steps_per_episode, pool_);
+      for (const EpisodeRecord& r : gather_dealt(*group_, std::move(own), test_seeds_.size())) s.add(r);
     }
     s.after_episodes = episodes_;
     last_eval_ = s;
@@ -686,19 +674,6 @@ class Learner {
           Algorithm::kName, mlp_.shape().describe(), env_.num_features(), algo_.num_outputs(env_)));
     }
     return 0;
-  }
-
-  std::vector<EpisodeRecord> run_episodes_on_pool(std::span<const std::uint64_t> seeds) {
-    using Policy = decltype(algo_.make_greedy_policy(env_, mlp_, config_.gamma));
-    std::vector<Policy> policies;
-    policies.reserve(static_cast<std::size_t>(pool_.size()));
-    for (int w = 0; w < pool_.size(); ++w) policies.push_back(algo_.make_greedy_policy(env_, mlp_, config_.gamma));
-    std::vector<EpisodeRecord> records(seeds.size());
-    pool_.parallel_for(static_cast<int>(seeds.size()), [&](int i, int w) {
-      const auto k = static_cast<std::size_t>(i);
-      records[k] = run_episode(env_, policies[static_cast<std::size_t>(w)], seeds[k], config_.max_steps_per_episode);
-    });
-    return records;
   }
 
   void rollout(std::int64_t episode, Worker& worker, SampleSink& sink, EpisodeRecord& rec) const {
