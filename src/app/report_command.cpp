@@ -67,7 +67,8 @@ struct LearnerRun {
   std::int64_t samples = 0;      // = decisions made while training (one sample each)
   std::int64_t predictions = 0;  // steps of the agent's model in the look-ahead
   double seconds = 0.0;
-  double cpu_seconds = 0.0;
+  // Unknown for a reused run trained by a version that did not record it.
+  std::optional<double> cpu_seconds;
   bool reused = false;
   std::string dir;  // relative to the report directory
   rl::Mlp mlp;
@@ -99,9 +100,12 @@ struct Row {
     }
     return out;
   }
-  // A learner's training figures, means over its seeds.
+  // A learner's training figures, means over its seeds (CPU time: over the seeds that recorded it).
   struct Means {
-    double episodes = 0, samples = 0, predictions = 0, cpu_seconds = 0, seconds = 0;
+    double episodes = 0, samples = 0, predictions = 0, seconds = 0;
+    std::optional<double> cpu_seconds;
+    int cpu_runs = 0;  // seeds with a CPU time
+    int runs = 0;
     bool reused = false;  // any seed
   };
   Means means(std::string_view learner) const {
@@ -111,12 +115,17 @@ struct Row {
       m.episodes += static_cast<double>(run->episodes);
       m.samples += static_cast<double>(run->samples);
       m.predictions += static_cast<double>(run->predictions);
-      m.cpu_seconds += run->cpu_seconds;
+      if (run->cpu_seconds) {
+        m.cpu_seconds = m.cpu_seconds.value_or(0.0) + *run->cpu_seconds;
+        ++m.cpu_runs;
+      }
       m.seconds += run->seconds;
       m.reused = m.reused || run->reused;
     }
+    m.runs = static_cast<int>(mine.size());
     const double k = mine.empty() ? 1.0 : static_cast<double>(mine.size());
-    for (double* v : {&m.episodes, &m.samples, &m.predictions, &m.cpu_seconds, &m.seconds}) *v /= k;
+    for (double* v : {&m.episodes, &m.samples, &m.predictions, &m.seconds}) *v /= k;
+    if (m.cpu_seconds) *m.cpu_seconds /= m.cpu_runs;
     return m;
   }
   std::vector<tasks::EvaluationSummary> rates(std::string_view learner, std::size_t world) const {
@@ -171,7 +180,7 @@ std::optional<LearnerRun> reusable_run(const fs::path& dir, const ExperimentConf
     r.episodes = t.at("episodes").get<std::int64_t>();
     r.samples = t.at("samples").get<std::int64_t>();
     r.seconds = t.at("seconds").get<double>();
-    r.cpu_seconds = t.value("cpu_seconds", 0.0);
+    if (t.contains("cpu_seconds")) r.cpu_seconds = t.at("cpu_seconds").get<double>();
     r.reused = true;
     r.mlp = std::move(m.mlp);
     return r;
@@ -241,6 +250,14 @@ std::vector<TrajectoryRecord> record_trajectories(const tasks::ShootTask& task, 
 
 std::string pct(double r) { return fmt::format("{:.1f}", 100.0 * r); }
 
+// A learner's mean training CPU time per seed: "-" if no seed recorded it, and how many did if
+// only some (runs reused from a version that did not record it).
+std::string cpu_cell(const Row::Means& m) {
+  if (!m.cpu_seconds) return "-";
+  if (m.cpu_runs == m.runs) return fmt::format("{:.1f}", *m.cpu_seconds);
+  return fmt::format("{:.1f} ({} of {} seeds)", *m.cpu_seconds, m.cpu_runs, m.runs);
+}
+
 std::string rate_cell(const tasks::EvaluationSummary& s) {
   const tasks::Interval ci = s.ci95();
   return fmt::format("{}/{} = {}% ({}-{})", s.successes, s.episodes, pct(s.success_rate()), pct(ci.lo), pct(ci.hi));
@@ -298,8 +315,9 @@ std::string results_csv(const std::vector<Row>& rows) {
     for (int o = tasks::kGoal + 1; o < tasks::kNumOutcomes; ++o) csv += fmt::format(",{}", s.count(o));
     csv += fmt::format(",{},{:.3f}", s.count(rl::kOutcomeTruncated), s.mean_time_to_goal);
     if (run) {
-      csv += fmt::format(",{},{},{},{:.1f},{:.1f},{}\n", run->episodes, run->samples, run->predictions, run->seconds,
-                         run->cpu_seconds, run->reused ? "true" : "false");
+      csv += fmt::format(",{},{},{},{:.1f},{},{}\n", run->episodes, run->samples, run->predictions, run->seconds,
+                         run->cpu_seconds ? fmt::format("{:.1f}", *run->cpu_seconds) : std::string(),
+                         run->reused ? "true" : "false");
     } else {
       csv += ",,,,,,\n";
     }
@@ -329,10 +347,11 @@ std::string summary_csv(const std::vector<Row>& rows, std::span<const std::strin
         const SeedSummary s = summarize_seeds(runs);
         const SeedComparison c = compare_seeds(runs, r.base.handcoded[w]);
         const Row::Means m = r.means(l);
-        csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.0f},{:.0f},{:.1f}\n",
+        csv += fmt::format("{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.0f},{:.0f},{}\n",
                            r.id, kReportWorlds[w], l, s.seeds, s.mean, s.min, s.max, s.lo, s.hi,
                            r.base.handcoded[w].success_rate(), c.difference, c.lo, c.hi, c.verdict,
-                           r.base.untrained.at(l)[w].success_rate(), m.samples, m.predictions, m.cpu_seconds);
+                           r.base.untrained.at(l)[w].success_rate(), m.samples, m.predictions,
+                           m.cpu_seconds ? fmt::format("{:.1f}", *m.cpu_seconds) : std::string());
       }
     }
   }
@@ -380,7 +399,7 @@ std::string conclusions(const std::vector<Row>& rows, std::span<const std::strin
     const std::string& a = learners[0];
     for (std::size_t i = 1; i < learners.size(); ++i) {
       const std::string& b = learners[i];
-      int a_better = 0, b_better = 0, same = 0;
+      int a_better = 0, b_better = 0, same = 0, timed = 0, compared = 0;
       double cpu_a = 0, cpu_b = 0;
       const std::size_t w = world_index("realistic");
       for (const Row& r : rows) {
@@ -388,14 +407,23 @@ std::string conclusions(const std::vector<Row>& rows, std::span<const std::strin
         if (ra.empty() || rb.empty()) continue;
         const SeedComparison c = compare_seed_sets(ra, rb);
         (c.verdict == "better" ? a_better : c.verdict == "worse" ? b_better : same)++;
-        cpu_a += r.means(a).cpu_seconds;
-        cpu_b += r.means(b).cpu_seconds;
+        ++compared;
+        // CPU time only where every seed of both learners recorded it.
+        const Row::Means ma = r.means(a), mb = r.means(b);
+        if (ma.cpu_runs == ma.runs && mb.cpu_runs == mb.runs) {
+          cpu_a += *ma.cpu_seconds;
+          cpu_b += *mb.cpu_seconds;
+          ++timed;
+        }
       }
       md += fmt::format("- {} against {} (realistic, the same episode budget): {} better in {}, {} better in {}, "
-                        "indistinguishable in {}; training CPU time per seed, summed over the experiments: {:.0f} s "
-                        "against {:.0f} s ({:.2f}x).\n",
-                        short_name(a), short_name(b), short_name(a), a_better, short_name(b), b_better, same, cpu_a,
-                        cpu_b, cpu_a > 0 ? cpu_b / cpu_a : 0.0);
+                        "indistinguishable in {}; ",
+                        short_name(a), short_name(b), short_name(a), a_better, short_name(b), b_better, same);
+      md += timed == 0 ? std::string("training CPU time not recorded for both in any experiment (models reused from an "
+                                     "older version).\n")
+                       : fmt::format("training CPU time per seed, summed over the {} of {} experiments where every seed "
+                                     "recorded it: {:.0f} s against {:.0f} s ({:.2f}x).\n",
+                                     timed, compared, cpu_a, cpu_b, cpu_a > 0 ? cpu_b / cpu_a : 0.0);
     }
   }
   return md + "\n";
@@ -467,8 +495,8 @@ std::string results_md(const std::vector<Row>& rows, std::span<const std::string
     for (const std::string& l : learners) {
       if (r.of(l).empty()) continue;
       const Row::Means m = r.means(l);
-      md += fmt::format("| {} | {} | {:.0f} | {:.0f} | {:.0f} | {:.1f} | {:.1f}{} |\n", r.id, short_name(l), m.episodes,
-                        m.samples, m.predictions, m.cpu_seconds, m.seconds, m.reused ? " (reused)" : "");
+      md += fmt::format("| {} | {} | {:.0f} | {:.0f} | {:.0f} | {} | {:.1f}{} |\n", r.id, short_name(l), m.episodes,
+                        m.samples, m.predictions, cpu_cell(m), m.seconds, m.reused ? " (reused)" : "");
     }
   }
   md += "\n## The first baseline\n\n| experiment | first hand-coded baseline (5 m/s, no hysteresis), realistic |\n|---|---|\n";
@@ -527,9 +555,10 @@ section{margin-top:2em;border-top:2px solid #ddd}
         const SeedComparison c = compare_seeds(runs, r.base.handcoded[w]);
         const Row::Means m = r.means(l);
         h += fmt::format("<tr><td><a href=\"#{0}\">{1}</a></td><td>{2}</td><td>{3}</td><td>{4}</td>"
-                         "<td class=\"{5}\">{6}</td><td>{7}</td><td>{8}</td><td>{9:.0f} episodes, {10:.0f} CPU s</td></tr>\n",
+                         "<td class=\"{5}\">{6}</td><td>{7}</td><td>{8}</td><td>{9:.0f} episodes, {10} CPU s</td></tr>\n",
                          r.id, html_escape(r.title), kReportWorlds[w], short_name(l), seeds_cell(runs), c.verdict,
-                         verdict_cell(c), rate_cell(r.base.handcoded[w]), rate_cell(r.base.untrained.at(l)[w]), m.episodes, m.cpu_seconds);
+                         verdict_cell(c), rate_cell(r.base.handcoded[w]), rate_cell(r.base.untrained.at(l)[w]), m.episodes,
+                         cpu_cell(m));
       }
     }
   }
@@ -811,7 +840,7 @@ int run_report(const ReportOptions& o, std::ostream& out) {
       j["samples"] = run.samples;
       j["predictions"] = run.predictions;
       j["seconds"] = run.seconds;
-      j["cpu_seconds"] = run.cpu_seconds;
+      j["cpu_seconds"] = run.cpu_seconds ? nlohmann::json(*run.cpu_seconds) : nlohmann::json(nullptr);
       j["reused"] = run.reused;
       j["model"] = nlohmann::json::binary(
           [&] { const auto b = rl::encode_model(run.mlp); return std::vector<std::uint8_t>(
@@ -918,7 +947,7 @@ int run_report(const ReportOptions& o, std::ostream& out) {
     run.samples = j.at("samples").get<std::int64_t>();
     run.predictions = j.at("predictions").get<std::int64_t>();
     run.seconds = j.at("seconds").get<double>();
-    run.cpu_seconds = j.at("cpu_seconds").get<double>();
+    if (!j.at("cpu_seconds").is_null()) run.cpu_seconds = j.at("cpu_seconds").get<double>();
     run.reused = j.at("reused").get<bool>();
     run.dir = run_dir_of(u).generic_string();
     const auto& bin = j.at("model").get_binary();

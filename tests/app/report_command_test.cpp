@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "app/figures.hpp"
@@ -159,6 +160,39 @@ TEST(Report, EverySeedOfEveryLearnerGetsARunAndTheSummaryHasTheirStatistics) {
   EXPECT_NE(md.find("TD V(s) against Q-learning"), std::string::npos);
   // Three seeds of each learner and the baselines: 7 units.
   EXPECT_NE(log.str().find("7 units"), std::string::npos) << log.str();
+}
+
+TEST(Report, ACpuTimeThatAReusedRunDidNotRecordIsUnknownNotZero) {
+  testing::ScratchDir dir;
+  ReportOptions o;
+  o.experiments = "exp1";
+  o.out = dir.file("report");
+  o.seeds = 2;
+  o.episodes = 20;
+  o.test_episodes = 8;
+  o.figures = false;
+  o.threads = 2;
+  std::ostringstream log;
+  ASSERT_EQ(run_report(o, log), 0);
+  const std::string md = testing::read_file(o.out + "/results.md");
+  EXPECT_NE(md.find("training CPU time per seed, summed over the 1 of 1 experiments"), std::string::npos) << md;
+  // Seed 1's run as an older version left it: no CPU time in its eval.json.
+  const fs::path eval = fs::path(o.out) / "runs" / "exp1_stationary_ball" / "td_value_iteration" / "seed-1" / "eval.json";
+  nlohmann::json j = nlohmann::json::parse(testing::read_file(eval.string()));
+  ASSERT_TRUE(j.at("training").contains("cpu_seconds"));
+  j["training"].erase("cpu_seconds");
+  testing::write_file(eval.string(), j.dump(2));
+  std::ostringstream again;
+  ASSERT_EQ(run_report(o, again), 0);
+  const std::string md2 = testing::read_file(o.out + "/results.md");
+  // The mean is over the seed that has one, and says so; the comparison leaves the experiment out.
+  EXPECT_NE(md2.find("(1 of 2 seeds)"), std::string::npos) << md2;
+  EXPECT_NE(md2.find("training CPU time not recorded for both in any experiment"), std::string::npos) << md2;
+  const std::string csv = testing::read_file(o.out + "/results.csv");
+  const std::size_t seed1 = csv.find(",td_value_iteration,1,");
+  ASSERT_NE(seed1, std::string::npos) << csv;
+  const std::string row = csv.substr(seed1, csv.find('\n', seed1) - seed1);
+  EXPECT_NE(row.find(",,true"), std::string::npos) << row;  // training seconds, no CPU, reused
 }
 
 TEST(Report, UnknownLearnerAndResumeWithoutRunsAreRefusedBeforeAnyWork) {
