@@ -1,6 +1,7 @@
 #include "tasks/shoot_task.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -602,6 +603,7 @@ ShootPlan ShootTask::plan(const AgentView& v) const {
   const bool rolling = b.ball.valid && sim::norm(b.ball.vel) >= config_.still_ball_speed;
   sim::place_ball(m, p.world, b.ball.pos, rolling ? b.ball.vel : Vec2{});
   update_target(p);
+  if (config_.shaping_weight != 0.0) potential_of(p);  // shared by the look-ahead's clones
   return p;
 }
 
@@ -728,7 +730,7 @@ rl::Transition ShootTask::predict(Plan& p, int action) const {
     return t;
   }
   const bool shaping = config_.shaping_weight != 0.0;
-  const double phi_before = shaping ? potential(p) : 0.0;
+  const double phi_before = shaping ? potential_of(p) : 0.0;
   const sim::RobotCommand cmd = command(action, kick_speed_for(p));
   const double dt = agent_model_.timing.dt;
   auto others = [&](sim::Commands& commands, int since_kick_steps) {
@@ -785,7 +787,7 @@ rl::Transition ShootTask::predict(Plan& p, int action) const {
     t.reward = config_.reward_failure + success * (config_.reward_goal - config_.reward_failure);
   }
   if (shaping) {
-    const double phi_after = t.terminal ? 0.0 : potential(p);
+    const double phi_after = t.terminal ? 0.0 : potential_of(p);
     t.reward += config_.shaping_gamma * phi_after - phi_before;
   }
   return t;
@@ -830,7 +832,26 @@ double ShootTask::shot_probability(const sim::State& w) const {
   return in_goal;
 }
 
+double ShootTask::potential_of(Plan& p) const {
+  ShootPlan::PotentialMemo& m = p.potential_memo;
+  const sim::RobotState& agent = p.world.robots[kAgent];
+  // Bit for bit (0.0 and -0.0 differ), so that the memo is exactly what potential(p) gives.
+  auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+  auto same2 = [&](Vec2 a, Vec2 b) { return same(a.x, b.x) && same(a.y, b.y); };
+  if (m.known && same2(m.agent, agent.pos) && same(m.heading, agent.heading) && same2(m.ball, p.world.ball.pos) &&
+      same2(m.target, p.target)) {
+    return m.value;
+  }
+  const Vec2 head = sim::unit_from_angle(agent.heading);
+  m = {agent.pos, p.world.ball.pos, p.target, agent.heading, head, potential(p, head), true};
+  return m.value;
+}
+
 double ShootTask::potential(const Plan& p) const {
+  return potential(p, sim::unit_from_angle(p.world.robots[kAgent].heading));
+}
+
+double ShootTask::potential(const Plan& p, Vec2 head) const {
   if (config_.shaping_weight == 0.0) return 0.0;
   const sim::RobotState& agent = p.world.robots[kAgent];
   const Vec2 ball = p.world.ball.pos;
@@ -841,7 +862,7 @@ double ShootTask::potential(const Plan& p) const {
   const Vec2 staging = ball - u * (contact + config_.staging_distance);
   const double closeness = std::max(0.0, 1.0 - sim::norm(agent.pos - staging) / config_.d_max);
   // cos(heading - direction of u), as a dot product of unit vectors.
-  const double facing = 0.5 * (1.0 + sim::dot(sim::unit_from_angle(agent.heading), u));
+  const double facing = 0.5 * (1.0 + sim::dot(head, u));
   return config_.shaping_weight * closeness * facing;
 }
 
@@ -856,7 +877,11 @@ void ShootTask::features(const Plan& p, std::span<double> out) const {
   const Vec2 n = sim::perp(u);
   const Vec2 to_ball = ball - agent.pos;
   const double d = sim::norm(to_ball);
-  const Vec2 head = sim::unit_from_angle(agent.heading);
+  // The heading's unit vector: potential_of() may have worked it out for this very heading.
+  const ShootPlan::PotentialMemo& memo = p.potential_memo;
+  const Vec2 head = memo.known && std::bit_cast<std::uint64_t>(memo.heading) == std::bit_cast<std::uint64_t>(agent.heading)
+                        ? memo.head
+                        : sim::unit_from_angle(agent.heading);
   // alpha: agent heading vs the ball-target line; beta: agent-ball line vs ball-target line.
   // Their cos and sin are dot and cross products of unit vectors (no atan2).
   const Vec2 along = d > 1e-9 ? to_ball / d : u;

@@ -262,6 +262,18 @@ struct ShootPlan {
   sim::Vec2 target;             // m, field frame: the aim point of this decision
   sim::Vec2 base_target;        // m, the target before the moving-ball lead
   double kick_speed = 0.0;      // m/s, the auto-kick speed of this decision
+  // The shaping potential as last computed for this plan, with what it was computed from: the
+  // |A| clones of one plan in a look-ahead start from it instead of computing it again. Used
+  // only while those inputs are exactly the plan's (ShootTask::potential_of); the same bits as
+  // computing it afresh.
+  struct PotentialMemo {
+    sim::Vec2 agent, ball, target;
+    double heading = 0.0;
+    sim::Vec2 head;  // unit vector of `heading` (features() reuses it too)
+    double value = 0.0;
+    bool known = false;
+  };
+  PotentialMemo potential_memo;
 };
 
 // Called after every control step (60 Hz) the world simulates, the played-out shot included:
@@ -394,6 +406,9 @@ class ShootTask {
   void features(const Plan& p, std::span<double> out) const;
   // The shaping potential Phi(p) (0 when shaping is off).
   double potential(const Plan& p) const;
+  // The same, from p.potential_memo when it was computed for p's agent pose, ball and target,
+  // and remembered there otherwise.
+  double potential_of(Plan& p) const;
   // Command of an action, with the auto-kick speed of the decision.
   sim::RobotCommand command(int action, double kick_speed) const;
   sim::RobotCommand command(int action) const { return command(action, config_.kick_speed); }
@@ -424,6 +439,8 @@ class ShootTask {
   void update_target(Plan& p) const;
   // The probability that a shot (or pass) just kicked in plan state `w` succeeds, under the
   // agent's uncertainty about its kick (shot_*_sigma); 0 if it cannot reach its target.
+  // potential(p) with the agent heading's unit vector given.
+  double potential(const Plan& p, sim::Vec2 head) const;
   double shot_probability(const sim::State& w) const;
   // The probability that a ball predicted to be kicked `offset` m off the kicker's centre line
   // really meets the kicker (shot_contact_sigma).
