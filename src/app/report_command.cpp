@@ -399,7 +399,7 @@ std::string conclusions(const std::vector<Row>& rows, std::span<const std::strin
     const std::string& a = learners[0];
     for (std::size_t i = 1; i < learners.size(); ++i) {
       const std::string& b = learners[i];
-      int a_better = 0, b_better = 0, same = 0, timed = 0, compared = 0;
+      int a_better = 0, b_better = 0, same = 0, timed = 0;
       double cpu_a = 0, cpu_b = 0;
       const std::size_t w = world_index("realistic");
       for (const Row& r : rows) {
@@ -407,23 +407,25 @@ std::string conclusions(const std::vector<Row>& rows, std::span<const std::strin
         if (ra.empty() || rb.empty()) continue;
         const SeedComparison c = compare_seed_sets(ra, rb);
         (c.verdict == "better" ? a_better : c.verdict == "worse" ? b_better : same)++;
-        ++compared;
-        // CPU time only where every seed of both learners recorded it.
-        const Row::Means ma = r.means(a), mb = r.means(b);
-        if (ma.cpu_runs == ma.runs && mb.cpu_runs == mb.runs) {
-          cpu_a += *ma.cpu_seconds;
-          cpu_b += *mb.cpu_seconds;
-          ++timed;
+        // CPU time of the seeds that both learners' runs recorded, seed by seed.
+        for (const LearnerRun* x : r.of(a)) {
+          for (const LearnerRun* y : r.of(b)) {
+            if (x->seed == y->seed && x->cpu_seconds && y->cpu_seconds) {
+              cpu_a += *x->cpu_seconds;
+              cpu_b += *y->cpu_seconds;
+              ++timed;
+            }
+          }
         }
       }
       md += fmt::format("- {} against {} (realistic, the same episode budget): {} better in {}, {} better in {}, "
                         "indistinguishable in {}; ",
                         short_name(a), short_name(b), short_name(a), a_better, short_name(b), b_better, same);
-      md += timed == 0 ? std::string("training CPU time not recorded for both in any experiment (models reused from an "
-                                     "older version).\n")
-                       : fmt::format("training CPU time per seed, summed over the {} of {} experiments where every seed "
-                                     "recorded it: {:.0f} s against {:.0f} s ({:.2f}x).\n",
-                                     timed, compared, cpu_a, cpu_b, cpu_a > 0 ? cpu_b / cpu_a : 0.0);
+      md += timed == 0 ? std::string("training CPU time recorded for both at no experiment and seed (models reused from "
+                                     "an older version).\n")
+                       : fmt::format("training CPU time over the {} experiment-and-seed pairs that recorded it for both: "
+                                     "{:.0f} s against {:.0f} s ({:.2f}x).\n",
+                                     timed, cpu_a, cpu_b, cpu_a > 0 ? cpu_b / cpu_a : 0.0);
     }
   }
   return md + "\n";

@@ -10,11 +10,11 @@
 namespace sslrl::app {
 namespace {
 
-constexpr ShippedWorld kShipped[] = {
+constexpr ShippedWorld kShippedWorlds[] = {
 #include "app/shipped_worlds.inc"
 };
 
-constexpr std::array<std::string_view, 3> kTop = {"name", "title", "model"};
+constexpr std::array<std::string_view, 3> kWorldKeys = {"name", "title", "model"};
 constexpr std::array<std::string_view, 4> kSections = {"ball", "robot", "kicker", "vision"};
 
 }  // namespace
@@ -23,18 +23,18 @@ void WorldPreset::apply(sim::ModelParams& params) const {
   for (const ModelOverride& o : overrides) set_param(params, *o.param, o.value);
 }
 
-std::span<const ShippedWorld> shipped_worlds() { return kShipped; }
+std::span<const ShippedWorld> shipped_worlds() { return kShippedWorlds; }
 
 std::string shipped_world_names() {
   std::string s;
-  for (const ShippedWorld& w : kShipped) s += (s.empty() ? "" : ", ") + std::string(w.name);
+  for (const ShippedWorld& w : kShippedWorlds) s += (s.empty() ? "" : ", ") + std::string(w.name);
   return s;
 }
 
 WorldPreset parse_world(std::string_view text, std::string_view source) {
   const toml::table doc = parse_toml(text, source);
   const TomlReader r{std::string(source)};
-  r.check_keys(doc, "", kTop);
+  r.check_keys(doc, "", kWorldKeys);
   WorldPreset w;
   w.source = std::string(source);
   w.text = std::string(text);
@@ -54,7 +54,7 @@ WorldPreset parse_world(std::string_view text, std::string_view source) {
 }
 
 WorldPreset load_world(const std::string& name_or_path) {
-  for (const ShippedWorld& w : kShipped) {
+  for (const ShippedWorld& w : kShippedWorlds) {
     if (w.name == name_or_path) return parse_world(w.text, fmt::format("<shipped world {}>", w.name));
   }
   std::error_code ec;

@@ -19,10 +19,6 @@ namespace sslrl::net {
 
 namespace {
 
-double steady_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 UdpSocket open_vision(Endpoint vision, std::uint32_t iface) {
   return vision.is_multicast() ? UdpSocket::multicast_receiver(vision, iface) : UdpSocket::bind(vision, true);
 }

@@ -370,13 +370,13 @@ SimulatorControl from_proto(const proto::SimulatorControl& p) {
 
 namespace {
 
-void to_proto(const AnyMessage& a, google::protobuf::Any* p) {
+void any_to_proto(const AnyMessage& a, google::protobuf::Any* p) {
   p->set_type_url(a.type_url);
   p->set_value(a.value);
 }
-AnyMessage from_proto(const google::protobuf::Any& p) { return {p.type_url(), p.value()}; }
+AnyMessage any_from_proto(const google::protobuf::Any& p) { return {p.type_url(), p.value()}; }
 
-proto::RobotSpecs to_proto(const RobotSpecs& s) {
+proto::RobotSpecs specs_to_proto(const RobotSpecs& s) {
   proto::RobotSpecs p;
   set_robot_id(p.mutable_id(), s.team, s.id);
   if (s.radius) p.set_radius(static_cast<float>(*s.radius));
@@ -402,11 +402,11 @@ proto::RobotSpecs to_proto(const RobotSpecs& s) {
     w->set_back_left(static_cast<float>((*s.wheel_angles)[2]));
     w->set_front_left(static_cast<float>((*s.wheel_angles)[3]));
   }
-  for (const AnyMessage& a : s.custom) to_proto(a, p.add_custom());
+  for (const AnyMessage& a : s.custom) any_to_proto(a, p.add_custom());
   return p;
 }
 
-RobotSpecs from_proto(const proto::RobotSpecs& p) {
+RobotSpecs specs_from_proto(const proto::RobotSpecs& p) {
   RobotSpecs s;
   s.team = team_of(p.id());
   s.id = opt<int>(p.id().has_id(), p.id().id());
@@ -429,7 +429,7 @@ RobotSpecs from_proto(const proto::RobotSpecs& p) {
     const proto::RobotWheelAngles& w = p.wheel_angles();
     s.wheel_angles = std::array<double, 4>{w.front_right(), w.back_right(), w.back_left(), w.front_left()};
   }
-  for (const auto& a : p.custom()) s.custom.push_back(from_proto(a));
+  for (const auto& a : p.custom()) s.custom.push_back(any_from_proto(a));
   return s;
 }
 
@@ -441,10 +441,10 @@ proto::SimulatorCommand to_proto(const SimulatorCommand& c) {
   if (c.config) {
     proto::SimulatorConfig* cfg = p.mutable_config();
     if (c.config->geometry) *cfg->mutable_geometry() = to_proto(*c.config->geometry);
-    for (const RobotSpecs& s : c.config->robot_specs) *cfg->add_robot_specs() = to_proto(s);
+    for (const RobotSpecs& s : c.config->robot_specs) *cfg->add_robot_specs() = specs_to_proto(s);
     if (c.config->realism) {
       proto::RealismConfig* r = cfg->mutable_realism_config();
-      for (const AnyMessage& a : c.config->realism->custom) to_proto(a, r->add_custom());
+      for (const AnyMessage& a : c.config->realism->custom) any_to_proto(a, r->add_custom());
     }
     if (c.config->vision_port) cfg->set_vision_port(*c.config->vision_port);
   }
@@ -458,10 +458,10 @@ SimulatorCommand from_proto(const proto::SimulatorCommand& p) {
     SimulatorConfig cfg;
     const proto::SimulatorConfig& pc = p.config();
     if (pc.has_geometry()) cfg.geometry = from_proto(pc.geometry());
-    for (const proto::RobotSpecs& s : pc.robot_specs()) cfg.robot_specs.push_back(from_proto(s));
+    for (const proto::RobotSpecs& s : pc.robot_specs()) cfg.robot_specs.push_back(specs_from_proto(s));
     if (pc.has_realism_config()) {
       RealismConfig r;
-      for (const auto& a : pc.realism_config().custom()) r.custom.push_back(from_proto(a));
+      for (const auto& a : pc.realism_config().custom()) r.custom.push_back(any_from_proto(a));
       cfg.realism = r;
     }
     if (pc.has_vision_port()) cfg.vision_port = pc.vision_port();
@@ -692,8 +692,8 @@ GameEventBytes get_event(const proto::GameEvent& g) {
   return e;
 }
 
-proto::Referee::Command to_proto(RefereeCommand c) { return static_cast<proto::Referee::Command>(static_cast<int>(c)); }
-RefereeCommand from_proto(proto::Referee::Command c) { return static_cast<RefereeCommand>(static_cast<int>(c)); }
+proto::Referee::Command command_to_proto(RefereeCommand c) { return static_cast<proto::Referee::Command>(static_cast<int>(c)); }
+RefereeCommand command_from_proto(proto::Referee::Command c) { return static_cast<RefereeCommand>(static_cast<int>(c)); }
 
 }  // namespace
 
@@ -704,7 +704,7 @@ proto::Referee to_proto(const Referee& r) {
   p.set_packet_timestamp(r.packet_timestamp_us);
   p.set_stage(static_cast<proto::Referee::Stage>(r.stage));
   if (r.stage_time_left_us) p.set_stage_time_left(*r.stage_time_left_us);
-  p.set_command(to_proto(r.command));
+  p.set_command(command_to_proto(r.command));
   p.set_command_counter(r.command_counter);
   p.set_command_timestamp(r.command_timestamp_us);
   set_team(p.mutable_yellow(), r.yellow);
@@ -714,7 +714,7 @@ proto::Referee to_proto(const Referee& r) {
     p.mutable_designated_position()->set_y(mm(r.designated_position->y));
   }
   if (r.blue_team_on_positive_half) p.set_blue_team_on_positive_half(*r.blue_team_on_positive_half);
-  if (r.next_command) p.set_next_command(to_proto(*r.next_command));
+  if (r.next_command) p.set_next_command(command_to_proto(*r.next_command));
   for (const GameEventBytes& e : r.game_events) add_event(p.mutable_game_events(), e);
   for (const GameEventProposal& g : r.game_event_proposals) {
     proto::GameEventProposalGroup* pg = p.add_game_event_proposals();
@@ -734,7 +734,7 @@ Referee from_proto(const proto::Referee& p) {
   r.packet_timestamp_us = p.packet_timestamp();
   r.stage = static_cast<int>(p.stage());
   r.stage_time_left_us = opt<std::int64_t>(p.has_stage_time_left(), p.stage_time_left());
-  r.command = from_proto(p.command());
+  r.command = command_from_proto(p.command());
   r.command_counter = p.command_counter();
   r.command_timestamp_us = p.command_timestamp();
   r.yellow = get_team(p.yellow());
@@ -743,7 +743,7 @@ Referee from_proto(const proto::Referee& p) {
     r.designated_position = sim::Vec2{metres(p.designated_position().x()), metres(p.designated_position().y())};
   }
   r.blue_team_on_positive_half = opt<bool>(p.has_blue_team_on_positive_half(), p.blue_team_on_positive_half());
-  if (p.has_next_command()) r.next_command = from_proto(p.next_command());
+  if (p.has_next_command()) r.next_command = command_from_proto(p.next_command());
   for (const proto::GameEvent& g : p.game_events()) r.game_events.push_back(get_event(g));
   for (const proto::GameEventProposalGroup& pg : p.game_event_proposals()) {
     GameEventProposal g;

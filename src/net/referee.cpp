@@ -174,12 +174,6 @@ bool RefereeListener::poll(RefereeState& state) {
   return changed;
 }
 
-namespace {
-double steady_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-}  // namespace
-
 RefereeGate::RefereeGate(const RefereeConfig& config, sim::Team team) : config_(config), team_(team) {
   if (config_.address) {
     listener_.emplace(*config_.address, config_.interface);

@@ -27,10 +27,6 @@ constexpr int kMaxDatagramsPerDrain = 1000;  // a flood cannot starve the simula
 double unix_now() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
-double steady_now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
 // Removes robot `index`, keeping the others in order (sim::State has no removal of its own).
 void remove_robot(sim::State& s, int index) {
   for (int i = index; i + 1 < s.num_robots; ++i) s.robots[static_cast<std::size_t>(i)] = s.robots[static_cast<std::size_t>(i + 1)];

@@ -3,6 +3,7 @@
 // caller's bounded buffer and reports datagrams that did not fit (MSG_TRUNC) instead of
 // reading them partially.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -26,6 +27,11 @@ std::optional<Endpoint> parse_endpoint(std::string_view text, std::optional<std:
 std::optional<std::uint32_t> parse_ipv4(std::string_view text);
 
 inline constexpr std::uint32_t kLoopback = 0x7F000001;  // 127.0.0.1
+
+// Seconds on the monotonic clock: for the timeouts and rates of the network loops.
+inline double steady_now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 struct Datagram {
   std::size_t size = 0;        // bytes in the buffer

@@ -26,3 +26,6 @@ target_link_libraries(sslrl_web
 # The embedded files are longer than the 4095 characters ISO C++ guarantees in a literal;
 # GCC and Clang take any length.
 set_source_files_properties(assets.cpp PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
+# httplib.h brings <resolv.h>, whose _res macro breaks Eigen's headers included after it: the
+# files that include it are never merged into a unity build's translation units.
+set_source_files_properties(guarded_server.cpp server.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

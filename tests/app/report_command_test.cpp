@@ -175,7 +175,8 @@ TEST(Report, ACpuTimeThatAReusedRunDidNotRecordIsUnknownNotZero) {
   std::ostringstream log;
   ASSERT_EQ(run_report(o, log), 0);
   const std::string md = testing::read_file(o.out + "/results.md");
-  EXPECT_NE(md.find("training CPU time per seed, summed over the 1 of 1 experiments"), std::string::npos) << md;
+  EXPECT_NE(md.find("training CPU time over the 2 experiment-and-seed pairs that recorded it for both"), std::string::npos)
+      << md;
   // Seed 1's run as an older version left it: no CPU time in its eval.json.
   const fs::path eval = fs::path(o.out) / "runs" / "exp1_stationary_ball" / "td_value_iteration" / "seed-1" / "eval.json";
   nlohmann::json j = nlohmann::json::parse(testing::read_file(eval.string()));
@@ -185,9 +186,10 @@ TEST(Report, ACpuTimeThatAReusedRunDidNotRecordIsUnknownNotZero) {
   std::ostringstream again;
   ASSERT_EQ(run_report(o, again), 0);
   const std::string md2 = testing::read_file(o.out + "/results.md");
-  // The mean is over the seed that has one, and says so; the comparison leaves the experiment out.
+  // The mean is over the seed that has one, and says so; the comparison leaves that seed out.
   EXPECT_NE(md2.find("(1 of 2 seeds)"), std::string::npos) << md2;
-  EXPECT_NE(md2.find("training CPU time not recorded for both in any experiment"), std::string::npos) << md2;
+  EXPECT_NE(md2.find("training CPU time over the 1 experiment-and-seed pairs that recorded it for both"), std::string::npos)
+      << md2;
   const std::string csv = testing::read_file(o.out + "/results.csv");
   const std::size_t seed1 = csv.find(",td_value_iteration,1,");
   ASSERT_NE(seed1, std::string::npos) << csv;

@@ -11,6 +11,9 @@ sslrl_add_test_suite(net_tests
     wire_layout_test.cpp
   # The converter tests build protobuf messages by hand, so they see the generated types.
   LIBS sslrl::net sslrl_net_proto)
+# In a unity build's larger translation unit GCC 12 inlines deeper and reports a false
+# -Wmaybe-uninitialized on RefereeConversion's std::optional<std::string>: compiled alone.
+set_source_files_properties(convert_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # libFuzzer targets, one per decoder (clang only): cmake --preset fuzz && cmake --build
 # --preset fuzz && build/fuzz/tests/net/fuzz_vision -max_total_time=60. docs/interop.md.

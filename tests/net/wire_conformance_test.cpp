@@ -14,7 +14,7 @@ using test_support::Wire;
 
 // ---- Vision (ssl-vision messages_robocup_ssl_*.proto) ----
 
-DetectionFrame sample_frame() {
+DetectionFrame wire_sample_frame() {
   DetectionFrame f;
   f.frame_number = 7;
   f.t_capture = 1700000000.5;
@@ -40,7 +40,7 @@ Wire golden_frame() {
 
 TEST(WireConformance, DetectionPacketIsTheOfficialLayout) {
   VisionPacket v;
-  v.detection = sample_frame();
+  v.detection = wire_sample_frame();
   v.source = VisionSource::other;
   Wire golden;
   golden.msg(1, golden_frame()).uint(3, 1);  // SSL_WrapperPacket: detection = 1, source = 3 (SSL_SOURCE_OTHER)

@@ -18,3 +18,6 @@ sslrl_add_test_suite(rl_tests
     td_evaluation_test.cpp
     model_file_test.cpp
   LIBS sslrl::rl)
+# It replaces the global operator new and delete: a translation unit of its own, never merged
+# into a unity build's.
+set_source_files_properties(alloc_counter.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

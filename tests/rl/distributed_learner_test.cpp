@@ -77,7 +77,7 @@ class ThreadRanks {
   std::barrier<> barrier_;
 };
 
-LearnerConfig chain_config() {
+LearnerConfig distributed_chain_config() {
   LearnerConfig c;
   c.gamma = 0.9;
   c.max_episodes = 120;
@@ -97,14 +97,14 @@ std::pair<std::uint64_t, EpisodeStats> train_on(int ranks, int outputs) {
   const ChainEnv env(7, 3, 40, 1.0);
   const MlpShape shape{.inputs = env.num_features(), .hidden = {6}, .outputs = outputs};
   if (ranks == 0) {
-    Learner<ChainEnv, Algo<ChainEnv>> learner(env, chain_config(), Mlp(shape, 3));
+    Learner<ChainEnv, Algo<ChainEnv>> learner(env, distributed_chain_config(), Mlp(shape, 3));
     learner.train();
     return {model_hash(learner.mlp()), *learner.last_evaluation()};
   }
   std::pair<std::uint64_t, EpisodeStats> result;
   std::mutex m;
   ThreadRanks(ranks).run([&](const Group& g) {
-    Learner<ChainEnv, Algo<ChainEnv>> learner(env, chain_config(), Mlp(shape, 3));
+    Learner<ChainEnv, Algo<ChainEnv>> learner(env, distributed_chain_config(), Mlp(shape, 3));
     learner.set_group(&g);
     std::vector<int> evaluations;
     Callbacks cb;
@@ -148,7 +148,7 @@ TEST(DistributedLearner, RankZerosStopRequestStopsEveryRankAfterTheSameRound) {
   const MlpShape shape{.inputs = env.num_features(), .hidden = {6}, .outputs = 1};
   std::vector<std::int64_t> done(3, -1);
   ThreadRanks(3).run([&](const Group& g) {
-    TdValueIteration<ChainEnv> learner(env, chain_config(), Mlp(shape, 3));
+    TdValueIteration<ChainEnv> learner(env, distributed_chain_config(), Mlp(shape, 3));
     learner.set_group(&g);
     int rounds = 0;
     Callbacks cb;

@@ -24,7 +24,7 @@ Mlp q_table(const std::vector<std::vector<double>>& q) {
   return m;
 }
 
-LearnerConfig chain_config() {
+LearnerConfig q_chain_config() {
   LearnerConfig c;
   c.gamma = 0.9;
   c.epsilon = {.start = 0.5, .end = 0.2, .decay_episodes = 300};
@@ -85,7 +85,7 @@ TEST(QLearning, TerminalStepTargetIsTheRewardAlone) {
 
 TEST(QLearning, ConvergesOnChainToTheOptimalActionValues) {
   const ChainEnv env(6, 2);
-  QLearning<ChainEnv> learner(env, chain_config(),
+  QLearning<ChainEnv> learner(env, q_chain_config(),
                               Mlp({.inputs = 6, .hidden = {10}, .outputs = 2}, 1));
   const TrainReport r = learner.train();
   MlpWorkspace ws;
@@ -104,7 +104,7 @@ TEST(QLearning, ConvergesOnChainToTheOptimalActionValues) {
 
 TEST(QLearning, RunIsBitIdenticalAcrossThreadCounts) {
   const ChainEnv env(6, 2);
-  LearnerConfig cfg = chain_config();
+  LearnerConfig cfg = q_chain_config();
   cfg.max_episodes = 80;
   cfg.backprop.epochs = 3;
   std::vector<std::vector<double>> params;
@@ -122,7 +122,7 @@ TEST(QLearning, StepsTheEnvironmentOncePerControlStep) {
   std::atomic<long> steps{0};
   testing::CountingChain env(6, 4);
   env.steps = &steps;
-  LearnerConfig cfg = chain_config();
+  LearnerConfig cfg = q_chain_config();
   cfg.max_episodes = 30;
   cfg.test_episodes = 0;
   QLearning<testing::CountingChain> learner(env, cfg,

@@ -16,7 +16,7 @@ int loop_policy(const ChainEnv::State& s) {
   return s.cell == 1 ? 0 : 1;
 }
 
-LearnerConfig chain_config() {
+LearnerConfig evaluation_chain_config() {
   LearnerConfig c;
   c.gamma = 0.9;
   c.eta = {.eta0 = 0.5, .tau = 0};
@@ -56,7 +56,7 @@ TEST(TdPolicyEvaluation, TargetIsRewardPlusDiscountedValueOfTheNextState) {
 
 TEST(TdPolicyEvaluation, TdZeroConvergesToTheValuesOfAFixedPolicyOnChain) {
   const ChainEnv env(6, 2);
-  auto learner = make_td_policy_evaluation(env, chain_config(),
+  auto learner = make_td_policy_evaluation(env, evaluation_chain_config(),
                                            Mlp({.inputs = 6, .hidden = {10}, .outputs = 1}, 1),
                                            [] { return &loop_policy; });
   const TrainReport r = learner.train();
@@ -88,7 +88,7 @@ TEST(TdPolicyEvaluation, StochasticPolicyConvergesToItsDynamicProgrammingValues)
     }
   }
   // Stochastic targets: a larger window averages their noise, a decaying eta settles the fit.
-  LearnerConfig cfg = chain_config();
+  LearnerConfig cfg = evaluation_chain_config();
   cfg.max_steps_per_episode = 200;
   cfg.max_episodes = 2000;
   cfg.replay_window = 600;

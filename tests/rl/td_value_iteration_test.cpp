@@ -34,7 +34,7 @@ std::vector<double> chain_values(const Mlp& m, int length) {
 }
 
 // The setting of the convergence and determinism tests: the 6-cell chain, gamma 0.9.
-LearnerConfig chain_config() {
+LearnerConfig td_chain_config() {
   LearnerConfig c;
   c.gamma = 0.9;
   c.epsilon = {.start = 0.5, .end = 0.1, .decay_episodes = 200};
@@ -151,7 +151,7 @@ TEST(TdValueIteration, DecideStepsTheEnvironmentOncePerActionAndDoesNotAllocate)
 
 TEST(TdValueIteration, ConvergesOnChainToGammaPowerDistanceMinusOne) {
   const ChainEnv env(6, 2);
-  TdValueIteration<ChainEnv> learner(env, chain_config(), chain_network());
+  TdValueIteration<ChainEnv> learner(env, td_chain_config(), chain_network());
   const TrainReport r = learner.train();
   const std::vector<double> v = chain_values(learner.mlp(), 6);
   for (int c = 0; c < 5; ++c) {
@@ -168,7 +168,7 @@ TEST(TdValueIteration, ConvergesOnChainToGammaPowerDistanceMinusOne) {
 
 TEST(TdValueIteration, RunIsBitIdenticalForOneTwoAndThreeThreads) {
   const ChainEnv env(6, 2);
-  LearnerConfig cfg = chain_config();
+  LearnerConfig cfg = td_chain_config();
   cfg.max_episodes = 120;
   cfg.backprop.epochs = 5;
   std::vector<std::vector<double>> params;
@@ -194,7 +194,7 @@ TEST(TdValueIteration, RunIsBitIdenticalForOneTwoAndThreeThreads) {
 TEST(TdValueIteration, NanRewardStopsTrainingWithAClearError) {
   const ChainEnv env(6, 2, 0, std::nan(""));
   const Mlp initial = chain_network();
-  TdValueIteration<ChainEnv> learner(env, chain_config(), initial);
+  TdValueIteration<ChainEnv> learner(env, td_chain_config(), initial);
   try {
     learner.train();
     FAIL() << "no DivergenceError";
@@ -210,7 +210,7 @@ TEST(TdValueIteration, PredictsEveryActionAndStepsTheWorldOncePerDecision) {
   testing::CountingChain env(6, 4);
   env.steps = &steps;
   env.predictions = &predictions;
-  LearnerConfig cfg = chain_config();
+  LearnerConfig cfg = td_chain_config();
   cfg.max_episodes = 30;
   cfg.test_episodes = 0;
   TdValueIteration<testing::CountingChain> learner(

@@ -15,3 +15,5 @@ else()
   add_test(NAME web.browser_viewer
     COMMAND sh -c "echo 'web.browser_viewer needs node and /usr/bin/chromium: run scripts/install-deps.sh'; exit 1")
 endif()
+# httplib.h's <resolv.h> defines _res, which breaks Eigen included after it (src/web/CMakeLists.txt).
+set_source_files_properties(server_test.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

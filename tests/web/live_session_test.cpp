@@ -14,7 +14,7 @@ namespace {
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-ViewerExperiment exp1() {
+ViewerExperiment session_exp1() {
   ViewerExperiment x;
   x.name = "exp1";
   x.title = "Experiment 1";
@@ -37,7 +37,7 @@ std::vector<json> drain(FrameHub::Client& c) {
 
 TEST(LiveSession, TheHandcodedShooterScoresAndTheFrameSaysSo) {
   FrameHub hub(100000);
-  LiveSession live({exp1()}, {}, hub);
+  LiveSession live({session_exp1()}, {}, hub);
   const auto c = hub.subscribe();
   bool goal_event = false;
   std::string outcome;
@@ -71,7 +71,7 @@ TEST(LiveSession, TheHandcodedShooterScoresAndTheFrameSaysSo) {
 
 TEST(LiveSession, OneFramePerTickAdvancingBySpeedSteps) {
   FrameHub hub(1000);
-  LiveSession live({exp1()}, {}, hub);
+  LiveSession live({session_exp1()}, {}, hub);
   const auto c = hub.subscribe();
   drain(*c);
   live.tick();
@@ -94,7 +94,7 @@ TEST(LiveSession, OneFramePerTickAdvancingBySpeedSteps) {
 
 TEST(LiveSession, PausedPublishesNothingAndStepAdvancesOneControlStep) {
   FrameHub hub(1000);
-  LiveSession live({exp1()}, {}, hub);
+  LiveSession live({session_exp1()}, {}, hub);
   const auto c = hub.subscribe();
   live.tick();
   ASSERT_EQ(live.control({{"action", "pause"}}), "");
@@ -113,7 +113,7 @@ TEST(LiveSession, PausedPublishesNothingAndStepAdvancesOneControlStep) {
 
 TEST(LiveSession, ResetRestartsTheSameEpisode) {
   FrameHub hub(1000);
-  LiveSession live({exp1()}, {}, hub);
+  LiveSession live({session_exp1()}, {}, hub);
   const auto c = hub.subscribe();
   for (int i = 0; i < 30; ++i) live.tick();
   drain(*c);
@@ -132,7 +132,7 @@ TEST(LiveSession, ResetRestartsTheSameEpisode) {
 
 TEST(LiveSession, BadControlsAreRefusedAndChangeNothing) {
   FrameHub hub;
-  LiveSession live({exp1()}, {}, hub);
+  LiveSession live({session_exp1()}, {}, hub);
   const json before = live.status();
   EXPECT_NE(live.control({{"action", "fly"}}), "");
   EXPECT_NE(live.control({{"speed", 3}}), "");
@@ -148,7 +148,7 @@ TEST(LiveSession, BadControlsAreRefusedAndChangeNothing) {
 
 TEST(LiveSession, PlacingTheBallMovesItAndOutsideTheFieldIsRefused) {
   FrameHub hub(1000);
-  LiveSession live({exp1()}, {}, hub);
+  LiveSession live({session_exp1()}, {}, hub);
   const auto c = hub.subscribe();
   ASSERT_EQ(live.control({{"action", "pause"}}), "");
   drain(*c);
@@ -182,7 +182,7 @@ TEST(LiveSession, PlacingTheBallMovesItAndOutsideTheFieldIsRefused) {
 
 TEST(LiveSession, ALearnedModelIsAPolicyToChoose) {
   FrameHub hub(100000);
-  const ViewerExperiment x = exp1();
+  const ViewerExperiment x = session_exp1();
   auto mlp = std::make_shared<const rl::Mlp>(x.mlp_shapes.front(), 5);
   LiveSession live({x}, {{"learned", mlp}}, hub);
   EXPECT_EQ(live.catalog()["policies"], json({"handcoded", "random", "learned"}));
@@ -195,7 +195,7 @@ TEST(LiveSession, ALearnedModelIsAPolicyToChoose) {
 
 TEST(LiveSession, CatalogDrawsTheFieldToScale) {
   FrameHub hub;
-  LiveSession live({exp1()}, {}, hub);
+  LiveSession live({session_exp1()}, {}, hub);
   const json c = live.catalog();
   ASSERT_EQ(c["experiments"].size(), 1u);
   const json f = c["experiments"][0]["field"];

@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-ViewerExperiment exp1() {
+ViewerExperiment server_exp1() {
   ViewerExperiment x;
   x.name = "exp1";
   x.test_seed = 2015;
@@ -127,7 +127,7 @@ class ServerTest : public ::testing::Test {
   }
 
   FrameHub hub_{120, 8};
-  LiveSession live_{{exp1()}, {}, hub_};
+  LiveSession live_{{server_exp1()}, {}, hub_};
   std::unique_ptr<ViewerServer> server_;
   std::thread thread_;
   std::unique_ptr<httplib::Client> client_;
@@ -249,7 +249,7 @@ TEST_F(ServerTest, AStalledClientDoesNotStallTheSimulator) {
   // The same ticks of a session nobody watches publish exactly as many frames: the stalled
   // client held nothing up.
   FrameHub alone_hub;
-  LiveSession alone({exp1()}, {}, alone_hub);
+  LiveSession alone({server_exp1()}, {}, alone_hub);
   for (int i = 0; i < kTicks; ++i) alone.tick();
   EXPECT_EQ(hub_.published() - before, alone_hub.published());
   EXPECT_EQ(live_.frames_simulated(), alone.frames_simulated());
@@ -298,7 +298,7 @@ TEST_F(ServerTest, AVanishedClientIsDroppedAndTheServerGoesOn) {
 
 TEST_F(ServerTest, DashboardFollowsTheRunDirectory) {
   ScratchDir dir;
-  const ViewerExperiment x = exp1();
+  const ViewerExperiment x = server_exp1();
   dir.write("run/metrics.csv", "episodes,success_rate\n100,0.5\n200,0.75\n300,0.");
   ServerOptions o;
   o.run = RunSource{dir.path() / "run", x};
@@ -507,7 +507,7 @@ TEST_F(ServerTest, SymbolicLinksThatLeaveTheServedDirectoryAreRefused) {
   fs::create_symlink(dir.path() / "secret.json", dir.path() / "run/metrics.csv");
   ServerOptions o;
   o.records = dir.path() / "records";
-  o.run = RunSource{dir.path() / "run", exp1()};
+  o.run = RunSource{dir.path() / "run", server_exp1()};
   start(o);
   EXPECT_EQ(status_of("/api/records/leak.json"), 403);
   EXPECT_EQ(status_of("/api/records/alias.json"), 200) << "a link inside the directory is followed";
@@ -523,7 +523,7 @@ TEST_F(ServerTest, SymbolicLinksThatLeaveTheServedDirectoryAreRefused) {
 
 TEST_F(ServerTest, ValueMapsAreComputedOneAtATimeWithAShortQueueAndACache) {
   ScratchDir dir;
-  const ViewerExperiment x = exp1();
+  const ViewerExperiment x = server_exp1();
   ServerOptions o;
   o.run = RunSource{dir.path() / "run", x};
   o.value_map_queue = 1;
