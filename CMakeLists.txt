@@ -77,6 +77,13 @@ if(SSLRL_SANITIZE)
   target_compile_options(sslrl_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(sslrl_options INTERFACE -fsanitize=address,undefined)
+  # GCC 12's -Wstringop-overflow and -Wmaybe-uninitialized see through ASan's instrumentation
+  # and the deeper inlining of a unity build and report bounds no path can reach (a
+  # std::vector<char>::resize in tests/rl/model_file_test.cpp, for one). They stay warnings here;
+  # the release build, which compiles the same code, keeps them errors.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(sslrl_options INTERFACE -Wno-error=stringop-overflow -Wno-error=maybe-uninitialized)
+  endif()
 endif()
 
 find_package(fmt REQUIRED)
