@@ -18,6 +18,11 @@ namespace sslrl::tasks {
 using sim::Vec2;
 
 namespace {
+
+// Bit for bit (0.0 and -0.0 differ): a memo keyed on these is exactly what computing afresh gives.
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+bool same_bits(Vec2 a, Vec2 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y); }
+
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
 // Streams of derive_seed for an episode's own generators (the start state keeps the seed).
@@ -835,11 +840,8 @@ double ShootTask::shot_probability(const sim::State& w) const {
 double ShootTask::potential_of(Plan& p) const {
   ShootPlan::PotentialMemo& m = p.potential_memo;
   const sim::RobotState& agent = p.world.robots[kAgent];
-  // Bit for bit (0.0 and -0.0 differ), so that the memo is exactly what potential(p) gives.
-  auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
-  auto same2 = [&](Vec2 a, Vec2 b) { return same(a.x, b.x) && same(a.y, b.y); };
-  if (m.known && same2(m.agent, agent.pos) && same(m.heading, agent.heading) && same2(m.ball, p.world.ball.pos) &&
-      same2(m.target, p.target)) {
+  if (m.known && same_bits(m.agent, agent.pos) && same_bits(m.heading, agent.heading) &&
+      same_bits(m.ball, p.world.ball.pos) && same_bits(m.target, p.target)) {
     return m.value;
   }
   const Vec2 head = sim::unit_from_angle(agent.heading);
@@ -879,9 +881,7 @@ void ShootTask::features(const Plan& p, std::span<double> out) const {
   const double d = sim::norm(to_ball);
   // The heading's unit vector: potential_of() may have worked it out for this very heading.
   const ShootPlan::PotentialMemo& memo = p.potential_memo;
-  const Vec2 head = memo.known && std::bit_cast<std::uint64_t>(memo.heading) == std::bit_cast<std::uint64_t>(agent.heading)
-                        ? memo.head
-                        : sim::unit_from_angle(agent.heading);
+  const Vec2 head = memo.known && same_bits(memo.heading, agent.heading) ? memo.head : sim::unit_from_angle(agent.heading);
   // alpha: agent heading vs the ball-target line; beta: agent-ball line vs ball-target line.
   // Their cos and sin are dot and cross products of unit vectors (no atan2).
   const Vec2 along = d > 1e-9 ? to_ball / d : u;

@@ -437,10 +437,10 @@ class ShootTask {
   sim::RobotCommand keeper_command(Episode& e) const;
   sim::RobotCommand predicted_other(const sim::State& w, double since_kick) const;
   void update_target(Plan& p) const;
-  // The probability that a shot (or pass) just kicked in plan state `w` succeeds, under the
-  // agent's uncertainty about its kick (shot_*_sigma); 0 if it cannot reach its target.
   // potential(p) with the agent heading's unit vector given.
   double potential(const Plan& p, sim::Vec2 head) const;
+  // The probability that a shot (or pass) just kicked in plan state `w` succeeds, under the
+  // agent's uncertainty about its kick (shot_*_sigma); 0 if it cannot reach its target.
   double shot_probability(const sim::State& w) const;
   // The probability that a ball predicted to be kicked `offset` m off the kicker's centre line
   // really meets the kicker (shot_contact_sigma).

@@ -18,6 +18,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Experiment 1 with both learners and `seeds` seeds, on a budget small enough for a test.
+ReportOptions tiny_exp1(const testing::ScratchDir& dir, int seeds) {
+  ReportOptions o;
+  o.experiments = "exp1";
+  o.out = dir.file("report");
+  o.seeds = seeds;
+  o.episodes = 20;
+  o.test_episodes = 8;
+  o.figures = false;
+  o.threads = 2;
+  return o;
+}
+
 TEST(Report, TinyBudgetWritesEveryPromisedFileAndReusesItsModels) {
   if (gnuplot_version().empty()) GTEST_SKIP() << "gnuplot is not installed (scripts/install-deps.sh installs it)";
   testing::ScratchDir dir;
@@ -133,14 +146,7 @@ TEST(Report, ResultsAreTheSameWhateverTheNumberOfJobs) {
 
 TEST(Report, EverySeedOfEveryLearnerGetsARunAndTheSummaryHasTheirStatistics) {
   testing::ScratchDir dir;
-  ReportOptions o;
-  o.experiments = "exp1";
-  o.out = dir.file("report");
-  o.seeds = 3;
-  o.episodes = 20;
-  o.test_episodes = 8;
-  o.figures = false;
-  o.threads = 2;
+  const ReportOptions o = tiny_exp1(dir, 3);
   std::ostringstream log;
   ASSERT_EQ(run_report(o, log), 0);
   for (const char* learner : {"td_value_iteration", "q_learning"}) {
@@ -164,14 +170,7 @@ TEST(Report, EverySeedOfEveryLearnerGetsARunAndTheSummaryHasTheirStatistics) {
 
 TEST(Report, ACpuTimeThatAReusedRunDidNotRecordIsUnknownNotZero) {
   testing::ScratchDir dir;
-  ReportOptions o;
-  o.experiments = "exp1";
-  o.out = dir.file("report");
-  o.seeds = 2;
-  o.episodes = 20;
-  o.test_episodes = 8;
-  o.figures = false;
-  o.threads = 2;
+  const ReportOptions o = tiny_exp1(dir, 2);
   std::ostringstream log;
   ASSERT_EQ(run_report(o, log), 0);
   const std::string md = testing::read_file(o.out + "/results.md");
