@@ -60,9 +60,9 @@ constexpr std::array<std::string_view, 9> kStart = {"ball_x", "ball_y", "agent_d
 constexpr std::array<std::string_view, 5> kReward = {"goal", "failure", "step", "shaping_weight",
                                                      "staging_distance"};
 constexpr std::array<std::string_view, 4> kMlp = {"hidden", "c", "output", "seed"};
-constexpr std::array<std::string_view, 15> kLearning = {
+constexpr std::array<std::string_view, 16> kLearning = {
     "algorithm", "gamma", "epsilon_start", "epsilon_end", "epsilon_decay_episodes", "eta0",
-    "eta_tau", "backprop", "minibatch", "epochs", "momentum", "episodes_per_round",
+    "eta_tau", "backprop", "minibatch", "epochs", "momentum", "precision", "episodes_per_round",
     "replay_window", "episodes", "seed"};
 constexpr std::array<std::string_view, 4> kEvaluation = {"test_seed", "test_episodes",
                                                          "during_training", "every"};
@@ -458,6 +458,16 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
     d.integer("minibatch", l.backprop.minibatch, 0, 1 << 20);
     d.integer("epochs", l.backprop.epochs, 1, 1000);
     d.number("momentum", l.backprop.momentum, 0.0, 0.999, "");
+    if (auto n = d.node("precision")) {
+      const std::string_view p = r.string(*n, d.at("precision"));
+      if (p == "float64") {
+        l.backprop.precision = rl::Precision::kFloat64;
+      } else if (p == "float32") {
+        l.backprop.precision = rl::Precision::kFloat32;
+      } else {
+        r.fail(*n, d.at("precision"), "unknown precision; allowed: float64, float32");
+      }
+    }
     d.integer("episodes_per_round", l.episodes_per_round, 1, 100000);
     d.integer("replay_window", l.replay_window, 1, 10000000);
     d.integer("episodes", l.max_episodes, 1, 100000000);

@@ -157,9 +157,17 @@ tasks::EvaluationSummary summary_from_json(const nlohmann::json& j, bool pass) {
 
 // Whether the model file in `dir` was written for exactly this config, learner and seed.
 bool same_run(const rl::ModelInfo& info, const ExperimentConfig& x) {
-  return info.extra.value("config_toml", std::string{}) == x.text && info.extra.value("variant", std::string{}) == x.variant &&
-         info.extra.value("world", std::string{}) == x.world && info.algorithm == x.algorithm &&
-         info.training_config.is_object() && info.training_config.value("seed", std::uint64_t{0}) == x.learner.seed;
+  if (!(info.extra.value("config_toml", std::string{}) == x.text && info.extra.value("variant", std::string{}) == x.variant &&
+        info.extra.value("world", std::string{}) == x.world && info.algorithm == x.algorithm &&
+        info.training_config.is_object() && info.training_config.value("seed", std::uint64_t{0}) == x.learner.seed)) {
+    return false;
+  }
+  // --precision is not in the config's text; a model saved before it existed trained in float64.
+  const auto bp = info.training_config.find("backprop");
+  const std::string precision = bp != info.training_config.end() && bp->is_object()
+                                    ? bp->value("precision", std::string("float64"))
+                                    : std::string("float64");
+  return precision == rl::to_string(x.learner.backprop.precision);
 }
 
 // The run in `dir` if it was trained from exactly this config, learner and seed, in this
@@ -432,7 +440,7 @@ std::string conclusions(const std::vector<Row>& rows, std::span<const std::strin
 }
 
 std::string results_md(const std::vector<Row>& rows, std::span<const std::string> learners, int seeds,
-                       double total_seconds, int threads) {
+                       double total_seconds, int threads, rl::Precision precision) {
   std::string md = "# sslrl results\n\n";
   md += fmt::format(
       "Every experiment and variant, trained with {} training seed{} per learner (in the realistic world, with the "
@@ -444,8 +452,11 @@ std::string results_md(const std::vector<Row>& rows, std::span<const std::string
       "\"hand-coded\": the fair baseline (hysteresis, 6.5 m/s, the gap the keeper cannot reach); \"untrained\": each "
       "learner's initial network with its policy. A learner's cell is the mean success rate over seeds, [the range "
       "over seeds] and (the 95% bootstrap interval of the mean); with one seed, the rate and its 95% Wilson interval. "
-      "Times to success are in seconds of simulated time. Report wall time {:.0f} s on {} threads.\n\n",
-      seeds, seeds == 1 ? "" : "s", fmt::join(learners, ", "), total_seconds, threads);
+      "Times to success are in seconds of simulated time. Back-propagation in {}{}. Report wall time {:.0f} s on {} "
+      "threads.\n\n",
+      seeds, seeds == 1 ? "" : "s", fmt::join(learners, ", "), rl::to_string(precision),
+      precision == rl::Precision::kFloat64 ? "" : " (--precision; the shipped results are float64's)", total_seconds,
+      threads);
   md += conclusions(rows, learners, seeds);
   md += "## Where the skills hold\n\n| experiment |";
   for (const std::string_view w : kReportWorlds) {
@@ -638,6 +649,10 @@ CLI::App* add_report_command(CLI::App& app, ReportOptions& o) {
                   "Comma list of learners: td_value_iteration, q_learning (default: both)");
   cmd->add_option("--episodes", o.episodes, "Training episodes of every experiment (overrides the configs)")
       ->check(integer_in(1, 100000000));
+  cmd->add_option("--precision", o.precision,
+                  "Back-propagation arithmetic of every training run: float64 (the default) or float32 "
+                  "(docs/learning.md); a model trained in the other is not reused")
+      ->check(CLI::IsMember({"float64", "float32"}));
   cmd->add_option("--test-episodes", o.test_episodes, "Test episodes (overrides the configs' 500)")
       ->check(integer_in(1, 1000000));
   cmd->add_option("--trajectories", o.trajectories, "Test episodes drawn in each trajectory figure")
@@ -725,6 +740,7 @@ int run_report(const ReportOptions& o, std::ostream& out) {
   for (const ReportEntry& e : entries) {
     ExperimentConfig x = parse_experiment(e.text, fmt::format("experiments/{}.toml", e.stem), e.variant, &train_world);
     if (o.episodes) x.learner.max_episodes = *o.episodes;
+    if (o.precision) x.learner.backprop.precision = rl::parse_precision(*o.precision);
     if (o.test_episodes) {
       x.test_episodes = *o.test_episodes;
       x.learner.test_episodes = std::min(x.learner.test_episodes, *o.test_episodes);
@@ -1037,7 +1053,8 @@ int run_report(const ReportOptions& o, std::ostream& out) {
   const int all_threads = threads * cluster.size();
   write_text(dir / "results.csv", results_csv(rows));
   write_text(dir / "summary.csv", summary_csv(rows, learners));
-  write_text(dir / "results.md", results_md(rows, learners, o.seeds, total, all_threads));
+  const rl::Precision precision = o.precision ? rl::parse_precision(*o.precision) : rl::Precision::kFloat64;
+  write_text(dir / "results.md", results_md(rows, learners, o.seeds, total, all_threads, precision));
   write_text(dir / "index.html", index_html(rows, learners, o.seeds, total, all_threads, o.figures && !rows.empty()));
   say(fmt::format("report written in {:.0f} s: {} (table: {}, {})", total, (dir / "index.html").string(),
                   (dir / "results.md").string(), (dir / "results.csv").string()));

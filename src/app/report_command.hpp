@@ -20,6 +20,7 @@ struct ReportOptions {
   std::string learners = "td_value_iteration,q_learning";
   std::optional<std::int64_t> episodes;  // training episodes override (a tiny budget for tests)
   std::optional<int> test_episodes;      // test episodes override
+  std::optional<std::string> precision;  // back-propagation arithmetic override: float64, float32
   int trajectories = 4;                  // episodes drawn in the trajectory figures
   int threads = 0;
   int jobs = 0;                          // experiments at once; 0: one per thread

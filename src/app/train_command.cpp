@@ -115,6 +115,7 @@ std::string resume_command(const ExperimentConfig& x, const TrainOptions& o, con
   if (o.learner) cmd += " --learner " + *o.learner;
   if (o.seed) cmd += fmt::format(" --seed {}", *o.seed);
   if (o.episodes) cmd += fmt::format(" --episodes {}", *o.episodes);
+  if (o.precision) cmd += " --precision " + *o.precision;
   if (o.world != kDefaultWorld) cmd += " --world " + o.world;
   if (o.eval_worlds != TrainOptions{}.eval_worlds) cmd += fmt::format(" --eval-worlds {}", fmt::join(o.eval_worlds, ","));
   return cmd + " --resume";
@@ -286,6 +287,10 @@ CLI::App* add_train_command(CLI::App& app, TrainOptions& o) {
       ->check(integer_in(0, 256));
   cmd->add_option("--episodes", o.episodes, "Training episodes (overrides [learning] episodes)")
       ->check(integer_in(1, 100000000));
+  cmd->add_option("--precision", o.precision,
+                  "Back-propagation arithmetic: float64 (the default) or float32, about half the cost "
+                  "with other results (docs/learning.md); overrides [learning] precision")
+      ->check(CLI::IsMember({"float64", "float32"}));
   cmd->add_flag("--resume", o.resume,
                 "Continue from DIR/model.sslrl (the last checkpoint) instead of starting afresh");
   cmd->add_flag("!--no-baseline", o.baseline, "Skip the hand-coded baseline's evaluation");
@@ -444,6 +449,7 @@ int run_train(const TrainOptions& o, std::ostream& out) {
 TrainResult train_and_evaluate(ExperimentConfig x, const TrainOptions& o, std::ostream& out) {
   if (o.seed) x.learner.seed = *o.seed;
   if (o.episodes) x.learner.max_episodes = *o.episodes;
+  if (o.precision) x.learner.backprop.precision = rl::parse_precision(*o.precision);
   if (o.learner) use_learner(x, *o.learner);
   x.learner.threads = resolve_threads(o.threads);
   const Group* group = o.group && o.group->size() > 1 ? o.group : nullptr;

@@ -25,6 +25,7 @@ struct TrainOptions {
   int threads = 0;             // 0: all cores
   bool resume = false;
   std::optional<std::int64_t> episodes;  // override of [learning] episodes
+  std::optional<std::string> precision;  // override of [learning] precision: float64, float32
   bool baseline = true;        // also evaluate the hand-coded skill on the same episodes
   bool quiet = false;          // no progress bar
   std::string world{kDefaultWorld};  // the world trained in (then randomised per [randomize])

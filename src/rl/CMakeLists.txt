@@ -2,6 +2,7 @@
 add_library(sslrl_rl
   mlp.cpp
   backprop.cpp
+  fast_exp.cpp
   thread_pool.cpp
   replay_buffer.cpp
   learner.cpp
@@ -11,3 +12,7 @@ target_include_directories(sslrl_rl PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(sslrl_rl
   PUBLIC sslrl::common Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt Threads::Threads
   PRIVATE sslrl::options)
+# fast_exp.cpp's float sigmoid: -fno-trapping-math lets GCC if-convert fast_expf's clamps and
+# vectorise the loop (floating-point exceptions are never read here; the values are the same).
+set_source_files_properties(fast_exp.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math
+                                                    SKIP_UNITY_BUILD_INCLUSION ON)

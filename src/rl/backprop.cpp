@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
+#include <type_traits>
 
 #include "rl/fast_exp.hpp"
 
@@ -35,6 +36,11 @@ bool one_hot_rows(const Eigen::Ref<const RowMatrix>& targets,
   return true;
 }
 
+template <class T>
+using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;
+template <class T>
+using Vec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
+
 // The hidden layers' sigmoid in place, as Mlp::propagate computes it (the same bits).
 void sigmoid_in_place(Eigen::MatrixXd& h, double c) {
   double* p = h.data();
@@ -42,25 +48,74 @@ void sigmoid_in_place(Eigen::MatrixXd& h, double c) {
   for (Eigen::Index i = 0; i < n; ++i) p[i] = fast_exp(-c * p[i]);
   for (Eigen::Index i = 0; i < n; ++i) p[i] = 1.0 / (1.0 + p[i]);
 }
+// The same in float, vectorised (rl::sigmoid_f32).
+void sigmoid_in_place(Eigen::MatrixXf& h, float c) { sigmoid_f32(h.data(), h.size(), c); }
+
+// The network a gradient is computed with: the Mlp's own weights (float64) or their float
+// copies (float32), and the scaling, which is applied in double before the inputs are rounded.
+template <class T>
+struct Net {
+  const std::vector<Mat<T>>& weights;
+  const std::vector<Vec<T>>& biases;
+  const FeatureScaling& scaling;
+  OutputActivation output;
+};
+
+// act[0] = the scaled inputs, act[l + 1] = the output of layer l for l < count, with
+// Mlp::forward's expressions (so in double the same bits); the output layer's activation only
+// if it is among them.
+template <class T>
+void forward_layers(const Net<T>& net, const Eigen::Ref<const RowMatrix>& inputs, std::size_t count,
+                    T c, std::vector<Mat<T>>& act) {
+  if (act.size() < count + 1) act.resize(count + 1);
+  const auto scaled = ((inputs.rowwise() - net.scaling.offset.transpose()).array().rowwise() *
+                       net.scaling.scale.transpose().array())
+                          .matrix();
+  if constexpr (std::is_same_v<T, double>) {
+    act[0].noalias() = scaled;
+  } else {
+    act[0] = scaled.template cast<T>();
+  }
+  const std::size_t layers = net.weights.size();
+  for (std::size_t l = 0; l < count; ++l) {
+    Mat<T>& a = act[l + 1];
+    a.resize(inputs.rows(), net.weights[l].rows());
+    a.noalias() = act[l] * net.weights[l].transpose();
+    a.rowwise() += net.biases[l].transpose();
+    if (l + 1 < layers || net.output == OutputActivation::kSigmoid) sigmoid_in_place(a, c);
+  }
+}
 
 // Layers top, top - 1, ..., 0 of back-propagation with delta[top] given: each layer's weight
 // and bias gradients (sums over the rows) and, below it, the delta of the layer before.
-void backward_from(const Mlp& mlp, const std::vector<Eigen::MatrixXd>& act,
-                   std::vector<Eigen::MatrixXd>& delta, std::size_t top, double c, Gradients& out) {
+template <class T>
+void backward_from(const Net<T>& net, const std::vector<Mat<T>>& act, std::vector<Mat<T>>& delta,
+                   std::size_t top, T c, std::vector<Mat<T>>& gw, std::vector<Vec<T>>& gb) {
   for (std::size_t l = top + 1; l-- > 0;) {
-    const Eigen::MatrixXd& d = delta[l];
-    out.weights[l].noalias() = d.transpose() * act[l];
-    out.biases[l].noalias() = d.colwise().sum().transpose();
+    const Mat<T>& d = delta[l];
+    gw[l].noalias() = d.transpose() * act[l];
+    gb[l].noalias() = d.colwise().sum().transpose();
     if (l > 0) {
-      Eigen::MatrixXd& d_prev = delta[l - 1];
-      d_prev.resize(d.rows(), mlp.weights(static_cast<int>(l)).cols());
-      d_prev.noalias() = d * mlp.weights(static_cast<int>(l));
-      d_prev.array() *= c * act[l].array() * (1.0 - act[l].array());
+      Mat<T>& d_prev = delta[l - 1];
+      d_prev.resize(d.rows(), net.weights[l].cols());
+      d_prev.noalias() = d * net.weights[l];
+      d_prev.array() *= c * act[l].array() * (T(1) - act[l].array());
     }
   }
 }
 
 }  // namespace
+
+std::string_view to_string(Precision p) {
+  return p == Precision::kFloat32 ? "float32" : "float64";
+}
+
+Precision parse_precision(std::string_view name) {
+  if (name == "float64") return Precision::kFloat64;
+  if (name == "float32") return Precision::kFloat32;
+  throw std::invalid_argument(
+      fmt::format("precision '{}': allowed: float64, float32", name));
+}
 
 void BackpropConfig::validate() const {
   if (minibatch < 0) {
@@ -102,7 +157,13 @@ Backprop::Backprop(const MlpShape& shape) : shape_(shape) {
 void Backprop::set_thread_pool(ThreadPool* pool) {
   pool_ = pool;
   workers_.resize(static_cast<std::size_t>(pool ? pool->size() : 1));
-  for (ChunkWorkspace& w : workers_) w.delta.resize(grad_.weights.size());
+  const std::size_t layers = grad_.weights.size();
+  for (ChunkWorkspace& w : workers_) {
+    w.f64.delta.resize(layers);
+    w.f32.delta.resize(layers);
+    w.f32.gw.resize(layers);
+    w.f32.gb.resize(layers);
+  }
 }
 
 void Backprop::reset_momentum() {
@@ -149,70 +210,79 @@ void Backprop::check(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
   }
 }
 
-double Backprop::chunk_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+template <class T, class NetT>
+double Backprop::chunk_gradients(const NetT& net, const Eigen::Ref<const RowMatrix>& inputs,
                                  const Eigen::Ref<const RowMatrix>& targets,
-                                 const Eigen::Ref<const RowMatrix>& mask, ChunkWorkspace& w,
+                                 const Eigen::Ref<const RowMatrix>& mask, Buffers<T>& w,
                                  Gradients& out) const {
-  const Eigen::MatrixXd& y = mlp.forward(inputs, w.ws);
   const std::size_t layers = w.delta.size();
   const Eigen::Index n = inputs.rows();
-  const double c = shape_.c;
+  const T c = static_cast<T>(shape_.c);
+  forward_layers(net, inputs, layers, c, w.act);
+  const Mat<T>& y = w.act[layers];
 
   // Output layer: dL/dy = m (y - t) / N; the 1/N is applied when the chunks are added.
-  Eigen::MatrixXd& d_out = w.delta[layers - 1];
+  Mat<T>& d_out = w.delta[layers - 1];
   d_out.resize(n, shape_.outputs);
-  d_out = y - targets;
-  if (mask.size() != 0) d_out.array() *= mask.array();
-  const double loss_sum = (d_out.array() * (y - targets).array()).sum();
+  double loss_sum = 0.0;
+  if constexpr (std::is_same_v<T, double>) {
+    d_out = y - targets;
+    if (mask.size() != 0) d_out.array() *= mask.array();
+    loss_sum = (d_out.array() * (y - targets).array()).sum();
+  } else {
+    w.targets = targets.template cast<T>();
+    d_out = y - w.targets;
+    if (mask.size() != 0) {
+      w.mask = mask.template cast<T>();
+      d_out.array() *= w.mask.array();
+    }
+    loss_sum = (d_out.array() * (y - w.targets).array()).template cast<double>().sum();
+  }
   if (shape_.output == OutputActivation::kSigmoid) {
     // d phi / dh = c phi (1 - phi) for phi = 1 / (1 + exp(-c h)).
-    d_out.array() *= c * y.array() * (1.0 - y.array());
+    d_out.array() *= c * y.array() * (T(1) - y.array());
   }
-  backward_from(mlp, w.ws.activations(), w.delta, layers - 1, c, out);
+  if constexpr (std::is_same_v<T, double>) {
+    backward_from(net, w.act, w.delta, layers - 1, c, out.weights, out.biases);
+  } else {
+    backward_from(net, w.act, w.delta, layers - 1, c, w.gw, w.gb);
+    for (std::size_t l = 0; l < layers; ++l) {
+      out.weights[l] = w.gw[l].template cast<double>();
+      out.biases[l] = w.gb[l].template cast<double>();
+    }
+  }
   return loss_sum;
 }
 
-double Backprop::chunk_gradients_one_hot(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+template <class T, class NetT>
+double Backprop::chunk_gradients_one_hot(const NetT& net, const Eigen::Ref<const RowMatrix>& inputs,
                                          std::span<const Eigen::Index> action,
                                          const Eigen::Ref<const Eigen::VectorXd>& taken,
-                                         ChunkWorkspace& w, Gradients& out) const {
+                                         Buffers<T>& w, Gradients& out) const {
   const std::size_t top = w.delta.size() - 1;  // the output layer
   const Eigen::Index n = inputs.rows();
-  const double c = shape_.c;
+  const T c = static_cast<T>(shape_.c);
 
   // The hidden layers with Mlp::forward's expressions (so the same bits), not the output.
-  std::vector<Eigen::MatrixXd>& act = w.act;
-  if (act.size() != top + 1) act.resize(top + 1);
-  const FeatureScaling& scaling = mlp.scaling();
-  act[0].resize(n, shape_.inputs);
-  act[0].noalias() = ((inputs.rowwise() - scaling.offset.transpose()).array().rowwise() *
-                      scaling.scale.transpose().array())
-                         .matrix();
-  for (std::size_t l = 0; l < top; ++l) {
-    const int li = static_cast<int>(l);
-    Eigen::MatrixXd& a = act[l + 1];
-    a.resize(n, mlp.weights(li).rows());
-    a.noalias() = act[l] * mlp.weights(li).transpose();
-    a.rowwise() += mlp.biases(li).transpose();
-    sigmoid_in_place(a, c);
-  }
+  forward_layers(net, inputs, top, c, w.act);
+  const std::vector<Mat<T>>& act = w.act;
 
   // The output layer, one output k_i = action[i] per row: w_taken.row(i) = W.row(k_i),
   // gathered column by column (both are column-major), and h_i = w_taken.row(i) . a.row(i)
   // + b_k, the products summed over the hidden neurons in order.
-  const Eigen::MatrixXd& wout = mlp.weights(static_cast<int>(top));
-  const Eigen::VectorXd& bout = mlp.biases(static_cast<int>(top));
-  const Eigen::MatrixXd& a = act[top];
+  const Mat<T>& wout = net.weights[top];
+  const Vec<T>& bout = net.biases[top];
+  const Mat<T>& a = act[top];
   const Eigen::Index hidden = a.cols();
-  Eigen::MatrixXd& wt = w.w_taken;
+  Mat<T>& wt = w.w_taken;
   wt.resize(n, hidden);
-  Eigen::VectorXd& d = w.d_taken;
+  Vec<T>& d = w.d_taken;
   d.resize(n);
   d.setZero();
   for (Eigen::Index j = 0; j < hidden; ++j) {
-    const double* wj = wout.col(j).data();
-    double* tj = wt.col(j).data();
-    const double* aj = a.col(j).data();
+    const T* wj = wout.col(j).data();
+    T* tj = wt.col(j).data();
+    const T* aj = a.col(j).data();
     for (Eigen::Index i = 0; i < n; ++i) tj[i] = wj[action[static_cast<std::size_t>(i)]];
     for (Eigen::Index i = 0; i < n; ++i) d[i] += tj[i] * aj[i];
   }
@@ -221,33 +291,68 @@ double Backprop::chunk_gradients_one_hot(const Mlp& mlp, const Eigen::Ref<const 
   const bool sigmoid = shape_.output == OutputActivation::kSigmoid;
   double loss_sum = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    double y = d[i] + bout[action[static_cast<std::size_t>(i)]];
-    if (sigmoid) y = 1.0 / (1.0 + fast_exp(-c * y));
-    const double e = y - taken[i];
-    loss_sum += e * e;
+    T y = d[i] + bout[action[static_cast<std::size_t>(i)]];
+    if constexpr (std::is_same_v<T, double>) {
+      if (sigmoid) y = 1.0 / (1.0 + fast_exp(-c * y));
+    } else {
+      if (sigmoid) y = 1.0f / (1.0f + fast_expf(-c * y));
+    }
+    const T e = y - static_cast<T>(taken[i]);
+    loss_sum += static_cast<double>(e * e);
     // d phi / dh = c phi (1 - phi) for phi = 1 / (1 + exp(-c h)).
-    d[i] = sigmoid ? e * (c * y * (1.0 - y)) : e;
+    d[i] = sigmoid ? e * (c * y * (T(1) - y)) : e;
   }
   // The gradient rows of the trained outputs (the others stay zero), the rows added in order.
-  Eigen::MatrixXd& gw = out.weights[top];
-  Eigen::VectorXd& gb = out.biases[top];
+  Mat<T>* gw_top = nullptr;
+  Vec<T>* gb_top = nullptr;
+  if constexpr (std::is_same_v<T, double>) {
+    gw_top = &out.weights[top];
+    gb_top = &out.biases[top];
+  } else {
+    w.gw[top].resize(wout.rows(), wout.cols());
+    w.gb[top].resize(bout.size());
+    gw_top = &w.gw[top];
+    gb_top = &w.gb[top];
+  }
+  Mat<T>& gw = *gw_top;
+  Vec<T>& gb = *gb_top;
   gw.setZero();
   gb.setZero();
   for (Eigen::Index j = 0; j < hidden; ++j) {
-    double* gj = gw.col(j).data();
-    const double* aj = a.col(j).data();
+    T* gj = gw.col(j).data();
+    const T* aj = a.col(j).data();
     for (Eigen::Index i = 0; i < n; ++i) gj[action[static_cast<std::size_t>(i)]] += d[i] * aj[i];
   }
   for (Eigen::Index i = 0; i < n; ++i) gb[action[static_cast<std::size_t>(i)]] += d[i];
-  if (top == 0) return loss_sum;
-
-  // The last hidden layer's delta: d_i times the trained output's weight row, times phi'.
-  Eigen::MatrixXd& d_prev = w.delta[top - 1];
-  d_prev.resize(n, hidden);
-  d_prev = (wt.array().colwise() * d.array()).matrix();
-  d_prev.array() *= c * a.array() * (1.0 - a.array());
-  backward_from(mlp, act, w.delta, top - 1, c, out);
+  if (top > 0) {
+    // The last hidden layer's delta: d_i times the trained output's weight row, times phi'.
+    Mat<T>& d_prev = w.delta[top - 1];
+    d_prev.resize(n, hidden);
+    d_prev = (wt.array().colwise() * d.array()).matrix();
+    d_prev.array() *= c * a.array() * (T(1) - a.array());
+    if constexpr (std::is_same_v<T, double>) {
+      backward_from(net, act, w.delta, top - 1, c, out.weights, out.biases);
+    } else {
+      backward_from(net, act, w.delta, top - 1, c, w.gw, w.gb);
+    }
+  }
+  if constexpr (!std::is_same_v<T, double>) {
+    for (std::size_t l = 0; l <= top; ++l) {
+      out.weights[l] = w.gw[l].template cast<double>();
+      out.biases[l] = w.gb[l].template cast<double>();
+    }
+  }
   return loss_sum;
+}
+
+void Backprop::round_network(const Mlp& mlp) {
+  const std::size_t layers = grad_.weights.size();
+  weights32_.resize(layers);
+  biases32_.resize(layers);
+  for (std::size_t l = 0; l < layers; ++l) {
+    weights32_[l] = mlp.weights(static_cast<int>(l)).cast<float>();
+    biases32_[l] = mlp.biases(static_cast<int>(l)).cast<float>();
+  }
 }
 
 template <class ChunkFn>
@@ -290,23 +395,34 @@ double Backprop::dense_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatri
                                  const Eigen::Ref<const RowMatrix>& targets,
                                  const Eigen::Ref<const RowMatrix>& mask) {
   const bool masked = mask.size() != 0;
+  const Net<double> net64{mlp.all_weights(), mlp.all_biases(), mlp.scaling(), shape_.output};
+  const bool f32 = precision_ == Precision::kFloat32;
+  if (f32) round_network(mlp);
+  const Net<float> net32{weights32_, biases32_, mlp.scaling(), shape_.output};
   return over_chunks(inputs.rows(), [&](Eigen::Index first, Eigen::Index rows, ChunkWorkspace& w,
                                         Gradients& out) {
     const auto m = masked ? mask.middleRows(first, rows) : mask.topRows(0);
-    return chunk_gradients(mlp, inputs.middleRows(first, rows), targets.middleRows(first, rows), m,
-                           w, out);
+    const auto x = inputs.middleRows(first, rows);
+    const auto t = targets.middleRows(first, rows);
+    return f32 ? chunk_gradients(net32, x, t, m, w.f32, out)
+               : chunk_gradients(net64, x, t, m, w.f64, out);
   });
 }
 
 double Backprop::one_hot_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                                    std::span<const Eigen::Index> action,
                                    const Eigen::Ref<const Eigen::VectorXd>& taken) {
+  const Net<double> net64{mlp.all_weights(), mlp.all_biases(), mlp.scaling(), shape_.output};
+  const bool f32 = precision_ == Precision::kFloat32;
+  if (f32) round_network(mlp);
+  const Net<float> net32{weights32_, biases32_, mlp.scaling(), shape_.output};
   return over_chunks(inputs.rows(), [&](Eigen::Index first, Eigen::Index rows, ChunkWorkspace& w,
                                         Gradients& out) {
-    return chunk_gradients_one_hot(
-        mlp, inputs.middleRows(first, rows),
-        action.subspan(static_cast<std::size_t>(first), static_cast<std::size_t>(rows)),
-        taken.segment(first, rows), w, out);
+    const auto x = inputs.middleRows(first, rows);
+    const auto a = action.subspan(static_cast<std::size_t>(first), static_cast<std::size_t>(rows));
+    const auto t = taken.segment(first, rows);
+    return f32 ? chunk_gradients_one_hot(net32, x, a, t, w.f32, out)
+               : chunk_gradients_one_hot(net64, x, a, t, w.f64, out);
   });
 }
 
@@ -414,6 +530,7 @@ double Backprop::train(Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
   config.validate();
   check(mlp, inputs, targets, mask);
   momentum_ = config.momentum;
+  precision_ = config.precision;
   const Eigen::Index n = inputs.rows();
   const bool full_batch =
       config.mode == BackpropMode::kBatch && (config.minibatch == 0 || config.minibatch >= n);

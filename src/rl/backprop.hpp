@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "rl/mlp.hpp"
@@ -37,6 +38,20 @@ enum class BackpropMode {
   kBatch,       // Algorithm 7: one update per (mini-)batch with the mean gradient
 };
 
+// The arithmetic of a gradient (our extension; the thesis predates the question).
+//  kFloat64: double throughout (the default; every shipped result was trained with it).
+//  kFloat32: each chunk's forward and backward pass in float, with the network's weights and
+//   biases rounded to float once per gradient and the scaled inputs and targets rounded as a
+//   chunk reads them; the chunks' sums are widened and added in double in chunk order, and the
+//   weights, the momentum and the update stay double. Twice as many numbers per SSE2 register
+//   and a vectorised exp: about half the cost (docs/performance.md). The results differ from
+//   float64's (docs/experiments.md says by how much), and they are as deterministic: the same
+//   bits on any number of threads.
+enum class Precision { kFloat64, kFloat32 };
+std::string_view to_string(Precision p);
+// Accepts "float64" and "float32"; throws std::invalid_argument otherwise.
+Precision parse_precision(std::string_view name);
+
 struct BackpropConfig {
   BackpropMode mode = BackpropMode::kBatch;
   // Batch mode only: samples per update; 0 means all samples (Algorithm 7). Our extension.
@@ -46,6 +61,7 @@ struct BackpropConfig {
   // Visit samples in a fresh seeded permutation every epoch (sequential mode and
   // mini-batches; a full batch does not depend on the order except for rounding).
   bool shuffle = true;
+  Precision precision = Precision::kFloat64;
   // Throws std::invalid_argument naming the bad field.
   void validate() const;
 };
@@ -127,6 +143,9 @@ class Backprop {
   void set_velocity(std::span<const double> v);
   double momentum() const { return momentum_; }
   void set_momentum(double mu) { momentum_ = mu; }
+  // The arithmetic of every gradient from now on; train() sets it from its config.
+  Precision precision() const { return precision_; }
+  void set_precision(Precision p) { precision_ = p; }
 
  private:
   void check(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
@@ -140,16 +159,21 @@ class Backprop {
                          const Eigen::Ref<const RowMatrix>& mask, double eta, int batch,
                          bool one_hot);
 
-  // One worker's buffers for a chunk: activations and dL/d(net input) per layer.
+  // One worker's buffers for a chunk, in one precision: activations ([0] the scaled inputs,
+  // [l + 1] the output of layer l) and dL/d(net input) per layer; the one-hot path's weight
+  // row of each row's trained output and that output's dL/dh per row; in float, the targets
+  // and mask rounded, and the chunk's gradient sums before they are widened to double.
+  template <class T>
+  struct Buffers {
+    std::vector<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>> act, delta;
+    Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic> w_taken, targets, mask;
+    Eigen::Matrix<T, Eigen::Dynamic, 1> d_taken;
+    std::vector<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>> gw;
+    std::vector<Eigen::Matrix<T, Eigen::Dynamic, 1>> gb;
+  };
   struct ChunkWorkspace {
-    MlpWorkspace ws;
-    std::vector<Eigen::MatrixXd> delta;
-    // The one-hot path: the hidden layers' activations ([0] the scaled inputs, [l + 1] the
-    // output of hidden layer l), each row's weight row of its trained output, and that
-    // output's dL/dh per row.
-    std::vector<Eigen::MatrixXd> act;
-    Eigen::MatrixXd w_taken;
-    Eigen::VectorXd d_taken;
+    Buffers<double> f64;
+    Buffers<float> f32;
   };
   // Runs chunk_fn(first row, rows, workspace, gradients) -> sum of loss terms on every chunk
   // (over the pool), then adds the chunks in order into grad_ / n. Returns the mean loss L.
@@ -163,20 +187,25 @@ class Backprop {
   double one_hot_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                            std::span<const Eigen::Index> action,
                            const Eigen::Ref<const Eigen::VectorXd>& taken);
-  // Sums (not means) over the chunk's rows into `out`; return sum m (y - t)^2.
-  double chunk_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+  // Sums (not means) over the chunk's rows into `out`; return sum m (y - t)^2. `Net` is the
+  // network in the chunk's precision (backprop.cpp).
+  template <class T, class Net>
+  double chunk_gradients(const Net& net, const Eigen::Ref<const RowMatrix>& inputs,
                          const Eigen::Ref<const RowMatrix>& targets, const Eigen::Ref<const RowMatrix>& mask,
-                         ChunkWorkspace& w, Gradients& out) const;
+                         Buffers<T>& w, Gradients& out) const;
   // The same sums for rows that each train one output (Q-learning's samples): the hidden
   // layers as the dense path computes them, then per row only the trained output: its net
   // input (its weight row . the last hidden layer + its bias), its delta, its weight row's and
   // bias' gradient, and the last hidden layer's delta = delta * that weight row. The other
   // outputs' terms are exact zeros in the dense sums, so the results are the dense path's to
   // rounding (the same terms, added in another order).
-  double chunk_gradients_one_hot(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+  template <class T, class Net>
+  double chunk_gradients_one_hot(const Net& net, const Eigen::Ref<const RowMatrix>& inputs,
                                  std::span<const Eigen::Index> action,
                                  const Eigen::Ref<const Eigen::VectorXd>& taken,
-                                 ChunkWorkspace& w, Gradients& out) const;
+                                 Buffers<T>& w, Gradients& out) const;
+  // Rounds the network's weights and biases into weights32_ / biases32_ (float32).
+  void round_network(const Mlp& mlp);
 
   MlpShape shape_;
   ThreadPool* pool_ = nullptr;
@@ -186,6 +215,9 @@ class Backprop {
   Gradients grad_;
   Gradients velocity_;
   double momentum_ = 0.0;
+  Precision precision_ = Precision::kFloat64;
+  std::vector<Eigen::MatrixXf> weights32_;
+  std::vector<Eigen::VectorXf> biases32_;
   std::vector<int> order_;
   RowMatrix batch_inputs_, batch_targets_, batch_mask_;
   // A one-hot mask's actions (the column of each row's 1) and their targets: of the rows

@@ -13,6 +13,7 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 namespace sslrl::rl {
@@ -70,5 +71,42 @@ inline double fast_exp(double x) {
       std::bit_cast<double>(std::bit_cast<std::uint64_t>(t) + (static_cast<std::uint64_t>(e) << 52));
   return scaled + scaled * p;
 }
+
+}  // namespace sslrl::rl
+
+namespace sslrl::rl {
+
+// e^x in single precision, for the float32 back-propagation (BackpropConfig::precision):
+// x = k ln2 + r with |r| <= ln2 / 2, e^r by its Taylor polynomial to r^7 (truncation below
+// 6e-9, under a tenth of a float's half ulp), 2^k put into the exponent bits. No table, no
+// branch: a loop of it is vectorised four floats at a time on baseline x86-64 (SSE2), and it is
+// plain IEEE float arithmetic in a fixed order, so the same bits on every machine. Inputs are
+// clamped to [-87, 87], where e^x stays a normal float; a sigmoid of anything beyond is 0 or 1
+// to a float's precision either way. Within 2 ulp of the correctly rounded e^x
+// (tests/rl/fast_exp_test.cpp).
+inline float fast_expf(float x) {
+  constexpr float kInvLn2 = 1.44269504088896341f;
+  // ln 2 in two parts: the high part has 16 significant bits, so k * kLn2Hi is exact for
+  // |k| <= 126.
+  constexpr float kLn2Hi = 0x1.62e4p-1f;
+  constexpr float kLn2Lo = 0x1.7f7d1cp-20f;
+  constexpr float kShifter = 0x1.8p23f;  // adding it rounds to an integer in the low bits
+  x = x < -87.0f ? -87.0f : x;
+  x = x > 87.0f ? 87.0f : x;
+  const float shifted = x * kInvLn2 + kShifter;
+  const float kf = shifted - kShifter;  // round(x / ln2)
+  const std::int32_t k = std::bit_cast<std::int32_t>(shifted) - std::bit_cast<std::int32_t>(kShifter);
+  const float r = (x - kf * kLn2Hi) - kf * kLn2Lo;
+  const float p =
+      1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6.0f + r * (1.0f / 24.0f + r * (1.0f / 120.0f +
+      r * (1.0f / 720.0f + r * (1.0f / 5040.0f)))))));
+  // 2^k * p by adding k to p's exponent (p in [0.7, 1.42], |k| <= 126: a normal float).
+  return std::bit_cast<float>(std::bit_cast<std::int32_t>(p) + k * (1 << 23));
+}
+
+// p[i] = 1 / (1 + e^(-c p[i])) with fast_expf, for i < n: the float32 back-propagation's
+// sigmoid. Compiled in fast_exp.cpp with -fno-trapping-math, which lets GCC turn fast_expf's
+// clamps into selects and so vectorise the loop; the values are those of the plain loop.
+void sigmoid_f32(float* p, std::ptrdiff_t n, float c);
 
 }  // namespace sslrl::rl

@@ -62,7 +62,8 @@ void to_json(nlohmann::json& j, const LearnerConfig& c) {
         {"minibatch", c.backprop.minibatch},
         {"epochs", c.backprop.epochs},
         {"momentum", c.backprop.momentum},
-        {"shuffle", c.backprop.shuffle}}},
+        {"shuffle", c.backprop.shuffle},
+        {"precision", to_string(c.backprop.precision)}}},
       {"episodes_per_round", c.episodes_per_round},
       {"replay_window", c.replay_window},
       {"max_episodes", c.max_episodes},
@@ -148,7 +149,7 @@ void from_json(const nlohmann::json& j, LearnerConfig& c) {
     read(*it, "tau", c.eta.tau);
   }
   if (auto it = j.find("backprop"); it != j.end()) {
-    reject_unknown(*it, ".backprop", {"mode", "minibatch", "epochs", "momentum", "shuffle"});
+    reject_unknown(*it, ".backprop", {"mode", "minibatch", "epochs", "momentum", "shuffle", "precision"});
     if (auto m = it->find("mode"); m != it->end()) {
       if (!m->is_string()) throw std::invalid_argument("learner config.backprop: mode must be a string");
       const auto mode = m->get<std::string>();
@@ -165,6 +166,15 @@ void from_json(const nlohmann::json& j, LearnerConfig& c) {
     read(*it, "epochs", c.backprop.epochs);
     read(*it, "momentum", c.backprop.momentum);
     read(*it, "shuffle", c.backprop.shuffle);
+    // Absent in checkpoints written before float32 existed: they trained in float64.
+    if (auto p = it->find("precision"); p != it->end()) {
+      if (!p->is_string()) throw std::invalid_argument("learner config.backprop: precision must be a string");
+      try {
+        c.backprop.precision = parse_precision(p->get<std::string>());
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(fmt::format("learner config.backprop: {}", e.what()));
+      }
+    }
   }
   read(j, "episodes_per_round", c.episodes_per_round);
   read(j, "replay_window", c.replay_window);

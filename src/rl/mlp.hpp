@@ -114,6 +114,9 @@ class Mlp {
   const Eigen::VectorXd& biases(int layer) const {
     return biases_.at(static_cast<std::size_t>(layer));
   }
+  // Every layer's weights and biases, input side first.
+  const std::vector<Eigen::MatrixXd>& all_weights() const { return weights_; }
+  const std::vector<Eigen::VectorXd>& all_biases() const { return biases_; }
   const FeatureScaling& scaling() const { return scaling_; }
   void set_scaling(FeatureScaling scaling);
 

@@ -40,6 +40,12 @@ TEST(Experiment, EmptyFileGivesTheDefaults) {
   EXPECT_EQ(x.task.decision_steps, tasks::ShootTaskConfig{}.decision_steps);
 }
 
+TEST(Experiment, PrecisionIsFloat64UnlessTheConfigSaysFloat32) {
+  EXPECT_EQ(parse_experiment("", "p.toml").learner.backprop.precision, rl::Precision::kFloat64);
+  EXPECT_EQ(parse_experiment("[learning]\nprecision = \"float32\"\n", "p.toml").learner.backprop.precision,
+            rl::Precision::kFloat32);
+}
+
 TEST(Experiment, ModelOverridesApply) {
   const ExperimentConfig x = parse_experiment(
       "[world]\nfield = \"div_b\"\n[world.model.ball]\nrolling_deceleration = 0.7\n", "o.toml");
@@ -72,6 +78,10 @@ TEST(Experiment, BadInputIsRefusedNamingFileKeyAndRange) {
 
   e = expect_refused("[world]\nfield = \"div_c\"\n");
   EXPECT_NE(e.find("thesis, div_b, div_a"), std::string::npos) << e;
+
+  e = expect_refused("[learning]\nprecision = \"float16\"\n");
+  EXPECT_NE(e.find("learning.precision"), std::string::npos) << e;
+  EXPECT_NE(e.find("float64, float32"), std::string::npos) << e;
 
   e = expect_refused("[mlp]\noutput = \"tanh\"\n");
   EXPECT_NE(e.find("sigmoid, linear"), std::string::npos) << e;

@@ -109,6 +109,31 @@ TEST(Report, AChangedBudgetRetrainsInsteadOfReusing) {
   EXPECT_FALSE(fs::exists(fs::path(o.out) / "figures" / "success_rates.svg"));
 }
 
+// A report in float32 trains its own models (a float64 model of the same config is not
+// reused), says so in results.md, and reuses them when run again in float32.
+TEST(Report, AnotherPrecisionRetrainsAndTheResultsSaySo) {
+  testing::ScratchDir dir;
+  ReportOptions o;
+  o.experiments = "exp1";
+  o.learners = "td_value_iteration";
+  o.out = dir.file("report");
+  o.episodes = 20;
+  o.test_episodes = 5;
+  o.figures = false;
+  o.threads = 1;
+  std::ostringstream a, b, c;
+  ASSERT_EQ(run_report(o, a), 0);
+  EXPECT_NE(testing::read_file(o.out + "/results.md").find("Back-propagation in float64."), std::string::npos);
+  o.precision = "float32";
+  ASSERT_EQ(run_report(o, b), 0);
+  EXPECT_EQ(b.str().find("reusing"), std::string::npos) << b.str();
+  EXPECT_NE(b.str().find("training 20 episodes"), std::string::npos) << b.str();
+  EXPECT_NE(testing::read_file(o.out + "/results.md").find("Back-propagation in float32 (--precision"),
+            std::string::npos);
+  ASSERT_EQ(run_report(o, c), 0);
+  EXPECT_NE(c.str().find("reusing"), std::string::npos) << c.str();
+}
+
 // The results table without its wall and CPU time columns.
 std::string rates_only(const std::string& csv) {
   std::string out;

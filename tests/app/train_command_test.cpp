@@ -302,6 +302,30 @@ TEST(TrainResume, AFinishedRunRefusesResumeAndKeepsItsFiles) {
   EXPECT_GT(j.at("training").at("samples").get<int>(), 0);
 }
 
+// --precision float32 is part of the run: the checkpoint says so, a resume without it is
+// refused by name, and the resume command the run prints carries it.
+TEST(TrainResume, AResumeInAnotherPrecisionIsRefusedByName) {
+  ScratchDir dir;
+  const std::string config = small_config(dir);
+  const std::string run_dir = dir.file("run");
+  std::vector<std::string> args = train_args(config, run_dir, 50, false);
+  args.insert(args.end(), {"--precision", "float32"});
+  ASSERT_EQ(run_to_end(dir, args).exit_code, 0);
+  const rl::LoadedModel m = rl::load_model(run_dir + "/model.sslrl");
+  EXPECT_EQ(m.info.training_config.at("backprop").at("precision"), "float32");
+  const Finished r = run_to_end(dir, train_args(config, run_dir, 100, true));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("training_config.backprop.precision"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\"float32\" in the checkpoint, \"float64\" in this run"), std::string::npos) << r.err;
+  args = train_args(config, run_dir, 100, true);
+  args.insert(args.end(), {"--precision", "float32"});
+  const Finished more = run_to_end(dir, args);
+  EXPECT_EQ(more.exit_code, 0) << more.err;
+  const Finished bad = run_to_end(dir, {SSLRL_BINARY, "train", config, "--out", dir.file("x"), "--precision", "float16"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("float16"), std::string::npos) << bad.err;
+}
+
 TEST(TrainResume, HostileCheckpointFieldsAreRefusedWithOneLineAndExitTwo) {
   ScratchDir dir;
   const std::string config = small_config(dir);

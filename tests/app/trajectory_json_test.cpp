@@ -31,10 +31,10 @@ TEST(TrajectoryJson, FrameHoldsBallAndEveryRobot) {
   const auto j = frame_to_json(s, model.timing.dt);
   EXPECT_EQ(j["step"], 12);
   EXPECT_DOUBLE_EQ(j["t"].get<double>(), 12 * model.timing.dt);
-  EXPECT_EQ(j["ball"]["pos"], nlohmann::json::array({1.0, 2.0}));
+  EXPECT_EQ(j["ball"]["pos"], nlohmann::ordered_json::array({1.0, 2.0}));
   ASSERT_EQ(j["robots"].size(), 2u);
-  EXPECT_EQ(j["robots"][0]["pos"], nlohmann::json::array({-1.0, 0.5}));
-  EXPECT_EQ(j["robots"][0]["vel"], nlohmann::json::array({0.1, 0.2}));
+  EXPECT_EQ(j["robots"][0]["pos"], nlohmann::ordered_json::array({-1.0, 0.5}));
+  EXPECT_EQ(j["robots"][0]["vel"], nlohmann::ordered_json::array({0.1, 0.2}));
   EXPECT_EQ(j["robots"][0]["heading"], 0.25);
   EXPECT_EQ(j["robots"][0]["omega"], 0.5);
   EXPECT_EQ(j["robots"][1]["heading"], -1.0);

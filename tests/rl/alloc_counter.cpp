@@ -7,6 +7,10 @@
 // Sanitizers that own malloc: interposing it would hide allocations from them.
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define SSLRL_SANITIZER_MALLOC 1
+#elif defined(__has_feature)  // clang says it with __has_feature, not GCC's macros
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define SSLRL_SANITIZER_MALLOC 1
+#endif
 #endif
 
 namespace {

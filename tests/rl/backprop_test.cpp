@@ -512,6 +512,104 @@ TEST(Backprop, OneHotGradientsAndTrainingAreBitIdenticalForAnyThreadCount) {
 // way for the whole call: the NaN targets of the untrained outputs reach the gradient there
 // (NaN * 0), while without them the gradient is the dense result, the same bits as the dense
 // path's on 4 times the mask, divided by 4. A -0.0 counts as a 0.
+// float32: each chunk in single precision, the chunks added in double. Its gradients are
+// float64's to single precision (relative to the gradient's size), on the dense path (with and
+// without a mask) and the one-hot path, for a sigmoid and a linear output.
+TEST(Backprop, Float32GradientsAreFloat64sToSinglePrecision) {
+  for (const OutputActivation output : {OutputActivation::kSigmoid, OutputActivation::kLinear}) {
+    const MlpShape shape{.inputs = 5, .hidden = {12, 9}, .outputs = 7, .c = 1.3, .output = output};
+    Rng r(21);
+    const RowMatrix x = random_matrix(200, 5, -1.0, 1.0, r);
+    const RowMatrix t = random_matrix(200, 7, 0.0, 1.0, r);
+    const RowMatrix dense_mask = random_mask(200, 7, r);
+    const RowMatrix hot = one_hot_mask(200, 7, r);
+    Mlp m(shape, 8);
+    m.set_scaling(FeatureScaling::from_ranges(std::vector<double>{-1, -1, -2, 0, -1},
+                                              std::vector<double>{1, 1, 2, 3, 1}));
+    for (const RowMatrix* mask : {&no_mask(), &dense_mask, &hot}) {
+      Backprop b64(shape), b32(shape);
+      b32.set_precision(Precision::kFloat32);
+      const double l64 = b64.compute_gradients(m, x, t, *mask);
+      const double l32 = b32.compute_gradients(m, x, t, *mask);
+      const std::vector<double> g64 = b64.gradients().flat(), g32 = b32.gradients().flat();
+      double norm = 0.0, diff = 0.0;
+      for (std::size_t k = 0; k < g64.size(); ++k) {
+        norm = std::max(norm, std::abs(g64[k]));
+        diff = std::max(diff, std::abs(g64[k] - g32[k]));
+      }
+      EXPECT_GT(norm, 1e-3);
+      EXPECT_LT(diff, 1e-5 * norm) << to_string(output) << ", mask rows " << mask->rows();
+      EXPECT_NE(g64, g32) << "float32 computed in double?";
+      EXPECT_NEAR(l32, l64, 1e-5 * l64);
+    }
+  }
+}
+
+// float32 keeps the determinism rule: the same gradients and trained weights on any number of
+// threads, on both paths.
+TEST(Backprop, Float32GradientsAndTrainingAreBitIdenticalForAnyThreadCount) {
+  const MlpShape shape{.inputs = 5, .hidden = {12}, .outputs = 7, .output = OutputActivation::kSigmoid};
+  Rng r(13);
+  const RowMatrix x = random_matrix(300, 5, -1.0, 1.0, r);
+  const RowMatrix t = random_matrix(300, 7, 0.0, 1.0, r);
+  const RowMatrix hot = one_hot_mask(300, 7, r);
+  const Mlp start(shape, 9);
+  for (const RowMatrix* mask : {&no_mask(), &hot}) {
+    auto run = [&](int threads) {
+      std::optional<ThreadPool> pool;
+      Backprop bp(shape);
+      if (threads > 1) {
+        pool.emplace(threads);
+        bp.set_thread_pool(&*pool);
+      }
+      Mlp m = start;
+      Rng shuffle(4);
+      bp.train(m, x, t, *mask,
+               {.mode = BackpropMode::kBatch, .minibatch = 200, .epochs = 3, .precision = Precision::kFloat32},
+               0.5, shuffle);
+      EXPECT_EQ(bp.precision(), Precision::kFloat32);
+      std::vector<double> out = bp.gradients().flat();
+      const std::vector<double> w = m.parameters();
+      out.insert(out.end(), w.begin(), w.end());
+      return out;
+    };
+    const std::vector<double> one = run(1);
+    EXPECT_EQ(one, run(2));
+    EXPECT_EQ(one, run(3));
+    EXPECT_NE(std::vector<double>(one.end() - static_cast<std::ptrdiff_t>(start.num_parameters()), one.end()),
+              start.parameters());
+  }
+}
+
+// float32 training learns what float64 training learns: XOR, from the same start.
+TEST(Backprop, Float32BatchTrainingFitsXorLikeFloat64) {
+  const MlpShape shape{.inputs = 2, .hidden = {4}, .outputs = 1, .c = 1.0, .output = OutputActivation::kSigmoid};
+  RowMatrix x(4, 2), t(4, 1);
+  x << 0, 0, 0, 1, 1, 0, 1, 1;
+  t << 0, 1, 1, 0;
+  for (const Precision p : {Precision::kFloat64, Precision::kFloat32}) {
+    Mlp m(shape, 17);
+    Backprop bp(shape);
+    Rng shuffle(1);
+    const double loss = bp.train(
+        m, x, t, no_mask(), {.mode = BackpropMode::kBatch, .epochs = 20000, .momentum = 0.9, .precision = p},
+        0.5, shuffle);
+    EXPECT_LT(loss, 1e-3) << to_string(p);
+    const Eigen::MatrixXd y = m.forward(x);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(y(i, 0), t(i, 0), 0.1) << to_string(p) << " row " << i;
+  }
+}
+
+TEST(Backprop, PrecisionNamesRoundTripAndAnUnknownOneIsRefused) {
+  for (const Precision p : {Precision::kFloat64, Precision::kFloat32}) EXPECT_EQ(parse_precision(to_string(p)), p);
+  try {
+    parse_precision("float16");
+    FAIL() << "float16 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("float64, float32"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Backprop, MaskThatIsNotOneHotTakesTheDensePath) {
   const MlpShape shape{.inputs = 3, .hidden = {5}, .outputs = 4, .output = OutputActivation::kLinear};
   Rng r(21);

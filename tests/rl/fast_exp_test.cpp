@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace sslrl::rl {
 namespace {
@@ -42,6 +43,53 @@ TEST(FastExp, ClampsBeyondTheNormalRangeAndNeverGivesNaN) {
   EXPECT_GT(fast_exp(-inf), 0.0);
   EXPECT_TRUE(std::isfinite(fast_exp(inf)));
   EXPECT_EQ(1.0 / (1.0 + fast_exp(inf)), 0.0 + 1.0 / (1.0 + fast_exp(708.0)));
+}
+
+float ulps_f(float a, double exact) {
+  const auto rounded = static_cast<float>(exact);
+  return static_cast<float>(std::abs(static_cast<double>(a) - static_cast<double>(rounded)) /
+                            (static_cast<double>(std::nextafter(rounded, std::numeric_limits<float>::infinity())) -
+                             static_cast<double>(rounded)));
+}
+
+// Over the whole range where e^x is a normal float, on a fine grid: within 2 ulp of the float
+// nearest to e^x (double-precision libm, rounded once).
+TEST(FastExpf, IsWithinTwoUlpOfTheNearestFloatWhereverExpIsANormalFloat) {
+  float worst = 0.0f;
+  for (double x = -87.0; x <= 87.0; x += 0.000377) {
+    const auto xf = static_cast<float>(x);
+    worst = std::max(worst, ulps_f(fast_expf(xf), std::exp(static_cast<double>(xf))));
+  }
+  EXPECT_LE(worst, 2.0f);
+}
+
+// One at zero, never decreasing, and clamped beyond +-87 (finite, positive, never NaN).
+TEST(FastExpf, IsOneAtZeroNeverDecreasesAndClampsBeyondTheNormalRange) {
+  EXPECT_EQ(fast_expf(0.0f), 1.0f);
+  float last = 0.0f;
+  for (float x = -20.0f; x <= 20.0f; x += 1.0f / 1024) {
+    const float y = fast_expf(x);
+    ASSERT_GE(y, last) << x;
+    last = y;
+  }
+  const float inf = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(fast_expf(1e6f), fast_expf(87.0f));
+  EXPECT_EQ(fast_expf(inf), fast_expf(87.0f));
+  EXPECT_EQ(fast_expf(-inf), fast_expf(-87.0f));
+  EXPECT_GT(fast_expf(-inf), 0.0f);
+  EXPECT_TRUE(std::isfinite(fast_expf(inf)));
+}
+
+// The vectorised sigmoid loop gives, element by element, the plain expression's values.
+TEST(FastExpf, VectorisedSigmoidEqualsTheElementwiseExpression) {
+  std::vector<float> p;
+  for (float x = -100.0f; x <= 100.0f; x += 0.37f) p.push_back(x);
+  std::vector<float> q = p;
+  sigmoid_f32(q.data(), static_cast<std::ptrdiff_t>(q.size()), 1.5f);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const float expected = 1.0f / (1.0f + fast_expf(-1.5f * p[i]));
+    ASSERT_EQ(q[i], expected) << p[i];
+  }
 }
 
 }  // namespace

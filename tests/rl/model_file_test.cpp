@@ -463,8 +463,11 @@ TEST_F(ModelFile, EveryHeaderFieldIsRangeCheckedDespiteAValidChecksum) {
 TEST_F(ModelFile, TrainingStateValuesMustMatchTheHeader) {
   const std::vector<std::byte> good = encode_model(network(), checkpoint_info());
   // Declaring a masked window (more values than the file holds) or no velocity (fewer).
-  for (const auto& [key, value] : {std::pair{"/training_state/replay/masked", "true"},
-                                    std::pair{"/training_state/velocity", "false"}}) {
+  for (const auto& kv : {std::pair{"/training_state/replay/masked", "true"},
+                         std::pair{"/training_state/velocity", "false"}}) {
+    // Named copies: clang 14 cannot capture a structured binding in a lambda.
+    const char* key = kv.first;
+    const char* value = kv.second;
     const std::string msg = decode_error(with_header(good, [&](nlohmann::json& j) {
       j[nlohmann::json::json_pointer(key)] = nlohmann::json::parse(value);
     }));
