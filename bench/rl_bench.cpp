@@ -80,7 +80,7 @@ BENCHMARK(BM_MlpBackpropBatchEpoch1000)->Arg(1)->Arg(2);
 // Experiment 1's training as `sslrl train` does it: an epoch of mini-batches of 256 over 4096
 // samples with the 12-40-1 sigmoid network, the gradients spread over range(0) threads
 // (rl::Backprop's fixed chunks: the same bits on any count). Wall time, since the work is on
-// several threads.
+// several threads. range(1): 0 float64 (the default), 1 float32 (BackpropConfig::precision).
 void BM_Backprop_Exp1MinibatchEpoch(benchmark::State& state) {
   const MlpShape shape{.inputs = 12, .hidden = {40}, .outputs = 1, .output = sslrl::rl::OutputActivation::kSigmoid};
   Mlp m(shape, 1);
@@ -90,13 +90,23 @@ void BM_Backprop_Exp1MinibatchEpoch(benchmark::State& state) {
   sslrl::rl::Backprop bp(shape);
   bp.set_thread_pool(&pool);
   sslrl::rl::Rng rng(5);
-  const sslrl::rl::BackpropConfig config{.mode = sslrl::rl::BackpropMode::kBatch, .minibatch = 256, .epochs = 1};
+  const sslrl::rl::BackpropConfig config{
+      .mode = sslrl::rl::BackpropMode::kBatch,
+      .minibatch = 256,
+      .epochs = 1,
+      .precision = state.range(1) != 0 ? sslrl::rl::Precision::kFloat32 : sslrl::rl::Precision::kFloat64};
   for (auto _ : state) benchmark::DoNotOptimize(bp.train(m, x, t, sslrl::rl::no_mask(), config, 1e-3, rng));
   state.SetItemsProcessed(state.iterations() * 4096);
   state.counters["samples"] = benchmark::Counter(static_cast<double>(state.iterations()) * 4096,
                                                  benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Backprop_Exp1MinibatchEpoch)->Arg(1)->Arg(2)->UseRealTime();
+BENCHMARK(BM_Backprop_Exp1MinibatchEpoch)
+    ->ArgNames({"threads", "float32"})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Args({2, 0})
+    ->Args({2, 1})
+    ->UseRealTime();
 
 // The same epoch for Q-learning's network, 12-40-125 (one output per action of the shoot
 // task), on replay samples as rl::QLearningAlgorithm stores them: the target and a mask of 1
