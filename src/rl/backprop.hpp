@@ -44,9 +44,9 @@ enum class BackpropMode {
 //   biases rounded to float once per gradient and the scaled inputs and targets rounded as a
 //   chunk reads them; the chunks' sums are widened and added in double in chunk order, and the
 //   weights, the momentum and the update stay double. Twice as many numbers per SSE2 register
-//   and a vectorised exp: about half the cost (docs/performance.md). The results differ from
-//   float64's (docs/experiments.md says by how much), and they are as deterministic: the same
-//   bits on any number of threads.
+//   and a vectorised exp: about half the cost. The results differ from float64's (by about as
+//   much as another training seed: docs/performance.md, "float32 back-propagation"), and they
+//   are as deterministic: the same bits on any number of threads.
 enum class Precision { kFloat64, kFloat32 };
 std::string_view to_string(Precision p);
 // Accepts "float64" and "float32"; throws std::invalid_argument otherwise.
