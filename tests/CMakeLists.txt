@@ -4,6 +4,10 @@ function(sslrl_add_test_suite name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} sslrl::options GTest::gtest GTest::gtest_main)
+  # The test files at -O1 in the Release build: the libraries they test keep -O3, the values
+  # are the same bits at any level (-ffp-contract=off, SSE2, no -ffast-math), and GCC compiles
+  # a GoogleTest file in about 0.6x the time (docs/performance.md, "Building and testing").
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release>:-O1>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
