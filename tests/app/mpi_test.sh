@@ -66,9 +66,13 @@ set -e
 [ "$code" != 0 ] || fail "the job went on without rank 1"
 grep -Eiq "signal 9|killed|exited|abort" killed.err || fail "no message says a rank died: $(cat killed.err)"
 saved=$(grep -c . killed/metrics.csv || true)
-"$sslrl" train --episodes 3000 --out killed --threads 2 --quiet --resume > resumed.log \
+# 500 episodes past the checkpoint the kill left (its header's first "episodes" is the model's).
+checkpoint=$(grep -ao '"episodes":[0-9]*' killed/model.sslrl | head -n 1 | cut -d: -f2)
+[ -n "$checkpoint" ] || fail "no episode count in the checkpoint's header"
+budget=$((checkpoint + 500))
+"$sslrl" train --episodes "$budget" --out killed --threads 2 --quiet --resume > resumed.log \
   || fail "--resume after the lost rank failed: $(cat resumed.log)"
 grep -q "resuming after episode" resumed.log || fail "did not resume: $(cat resumed.log)"
-"$sslrl" train --episodes 3000 --out straight --threads 2 --quiet > /dev/null
+"$sslrl" train --episodes "$budget" --out straight --threads 2 --quiet > /dev/null
 cmp <(learned killed) <(learned straight) || fail "the resumed run differs from one never interrupted"
-echo "mpi_test: all passed (metrics rows before the kill: $saved)"
+echo "mpi_test: all passed (metrics rows before the kill: $saved, resumed from episode $checkpoint to $budget)"
