@@ -460,11 +460,9 @@ ExperimentConfig parse_experiment(std::string_view text, std::string_view source
     d.number("momentum", l.backprop.momentum, 0.0, 0.999, "");
     if (auto n = d.node("precision")) {
       const std::string_view p = r.string(*n, d.at("precision"));
-      if (p == "float64") {
-        l.backprop.precision = rl::Precision::kFloat64;
-      } else if (p == "float32") {
-        l.backprop.precision = rl::Precision::kFloat32;
-      } else {
+      try {
+        l.backprop.precision = rl::parse_precision(p);
+      } catch (const std::invalid_argument&) {
         r.fail(*n, d.at("precision"), "unknown precision; allowed: float64, float32");
       }
     }

@@ -50,6 +50,36 @@ void sigmoid_in_place(Eigen::MatrixXd& h, double c) {
 }
 // The same in float, vectorised (rl::sigmoid_f32).
 void sigmoid_in_place(Eigen::MatrixXf& h, float c) { sigmoid_f32(h.data(), h.size(), c); }
+double exp_of(double x) { return fast_exp(x); }
+float exp_of(float x) { return fast_expf(x); }
+
+// Where a chunk's gradient sums go: straight into `out` in double; in float into the chunk's
+// buffers `w`, which widen_sums() then copies into `out`.
+template <class T, class Buffers>
+std::vector<Mat<T>>& weight_sums(Buffers& w, Gradients& out) {
+  if constexpr (std::is_same_v<T, double>) {
+    return out.weights;
+  } else {
+    return w.gw;
+  }
+}
+template <class T, class Buffers>
+std::vector<Vec<T>>& bias_sums(Buffers& w, Gradients& out) {
+  if constexpr (std::is_same_v<T, double>) {
+    return out.biases;
+  } else {
+    return w.gb;
+  }
+}
+template <class T, class Buffers>
+void widen_sums(const Buffers& w, Gradients& out) {
+  if constexpr (!std::is_same_v<T, double>) {
+    for (std::size_t l = 0; l < out.weights.size(); ++l) {
+      out.weights[l] = w.gw[l].template cast<double>();
+      out.biases[l] = w.gb[l].template cast<double>();
+    }
+  }
+}
 
 // The network a gradient is computed with: the Mlp's own weights (float64) or their float
 // copies (float32), and the scaling, which is applied in double before the inputs are rounded.
@@ -242,15 +272,8 @@ double Backprop::chunk_gradients(const NetT& net, const Eigen::Ref<const RowMatr
     // d phi / dh = c phi (1 - phi) for phi = 1 / (1 + exp(-c h)).
     d_out.array() *= c * y.array() * (T(1) - y.array());
   }
-  if constexpr (std::is_same_v<T, double>) {
-    backward_from(net, w.act, w.delta, layers - 1, c, out.weights, out.biases);
-  } else {
-    backward_from(net, w.act, w.delta, layers - 1, c, w.gw, w.gb);
-    for (std::size_t l = 0; l < layers; ++l) {
-      out.weights[l] = w.gw[l].template cast<double>();
-      out.biases[l] = w.gb[l].template cast<double>();
-    }
-  }
+  backward_from(net, w.act, w.delta, layers - 1, c, weight_sums<T>(w, out), bias_sums<T>(w, out));
+  widen_sums<T>(w, out);
   return loss_sum;
 }
 
@@ -292,32 +315,19 @@ double Backprop::chunk_gradients_one_hot(const NetT& net, const Eigen::Ref<const
   double loss_sum = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     T y = d[i] + bout[action[static_cast<std::size_t>(i)]];
-    if constexpr (std::is_same_v<T, double>) {
-      if (sigmoid) y = 1.0 / (1.0 + fast_exp(-c * y));
-    } else {
-      if (sigmoid) y = 1.0f / (1.0f + fast_expf(-c * y));
-    }
+    if (sigmoid) y = T(1) / (T(1) + exp_of(-c * y));
     const T e = y - static_cast<T>(taken[i]);
     loss_sum += static_cast<double>(e * e);
     // d phi / dh = c phi (1 - phi) for phi = 1 / (1 + exp(-c h)).
     d[i] = sigmoid ? e * (c * y * (T(1) - y)) : e;
   }
   // The gradient rows of the trained outputs (the others stay zero), the rows added in order.
-  Mat<T>* gw_top = nullptr;
-  Vec<T>* gb_top = nullptr;
-  if constexpr (std::is_same_v<T, double>) {
-    gw_top = &out.weights[top];
-    gb_top = &out.biases[top];
-  } else {
-    w.gw[top].resize(wout.rows(), wout.cols());
-    w.gb[top].resize(bout.size());
-    gw_top = &w.gw[top];
-    gb_top = &w.gb[top];
-  }
-  Mat<T>& gw = *gw_top;
-  Vec<T>& gb = *gb_top;
-  gw.setZero();
-  gb.setZero();
+  std::vector<Mat<T>>& gws = weight_sums<T>(w, out);
+  std::vector<Vec<T>>& gbs = bias_sums<T>(w, out);
+  Mat<T>& gw = gws[top];
+  Vec<T>& gb = gbs[top];
+  gw.setZero(wout.rows(), wout.cols());
+  gb.setZero(bout.size());
   for (Eigen::Index j = 0; j < hidden; ++j) {
     T* gj = gw.col(j).data();
     const T* aj = a.col(j).data();
@@ -330,18 +340,9 @@ double Backprop::chunk_gradients_one_hot(const NetT& net, const Eigen::Ref<const
     d_prev.resize(n, hidden);
     d_prev = (wt.array().colwise() * d.array()).matrix();
     d_prev.array() *= c * a.array() * (T(1) - a.array());
-    if constexpr (std::is_same_v<T, double>) {
-      backward_from(net, act, w.delta, top - 1, c, out.weights, out.biases);
-    } else {
-      backward_from(net, act, w.delta, top - 1, c, w.gw, w.gb);
-    }
+    backward_from(net, act, w.delta, top - 1, c, gws, gbs);
   }
-  if constexpr (!std::is_same_v<T, double>) {
-    for (std::size_t l = 0; l <= top; ++l) {
-      out.weights[l] = w.gw[l].template cast<double>();
-      out.biases[l] = w.gb[l].template cast<double>();
-    }
-  }
+  widen_sums<T>(w, out);
   return loss_sum;
 }
 

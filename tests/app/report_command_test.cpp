@@ -113,14 +113,8 @@ TEST(Report, AChangedBudgetRetrainsInsteadOfReusing) {
 // reused), says so in results.md, and reuses them when run again in float32.
 TEST(Report, AnotherPrecisionRetrainsAndTheResultsSaySo) {
   testing::ScratchDir dir;
-  ReportOptions o;
-  o.experiments = "exp1";
+  ReportOptions o = tiny_exp1(dir, 1);
   o.learners = "td_value_iteration";
-  o.out = dir.file("report");
-  o.episodes = 20;
-  o.test_episodes = 5;
-  o.figures = false;
-  o.threads = 1;
   std::ostringstream a, b, c;
   ASSERT_EQ(run_report(o, a), 0);
   EXPECT_NE(testing::read_file(o.out + "/results.md").find("Back-propagation in float64."), std::string::npos);
