@@ -222,13 +222,7 @@ TEST(MainTrain, TrainsEvaluatesAndWritesEveryOutputFile) {
   const Result bad_world = run(dir, {"eval", "--policy", "handcoded", "--world", "mars"});
   EXPECT_EQ(bad_world.exit_code, 2);
   EXPECT_NE(bad_world.err.find("grsim, ideal, realistic"), std::string::npos) << bad_world.err;
-
-  // Resume continues from the checkpoint's episode count.
-  const Result again = run(dir, {"train", "--episodes", "80", "--out", run_dir, "--resume",
-                                 "--quiet", "--no-baseline"});
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  EXPECT_NE(again.out.find("resuming after episode 60"), std::string::npos) << again.out;
-  EXPECT_NE(again.out.find("trained 80 episodes"), std::string::npos) << again.out;
+  // (Resuming is TrainResume.*'s, on a small config: tests/app/train_command_test.cpp.)
 }
 
 TEST(MainTrain, EvalOfABaselinePrintsItsRate) {

@@ -297,6 +297,8 @@ TEST(TrainResume, AFinishedRunRefusesResumeAndKeepsItsFiles) {
   // A larger budget continues it.
   const Finished more = run_to_end(dir, train_args(config, run_dir, 100, true));
   EXPECT_EQ(more.exit_code, 0) << more.err;
+  EXPECT_NE(more.out.find("resuming after episode 50"), std::string::npos) << more.out;
+  EXPECT_NE(more.out.find("trained 100 episodes"), std::string::npos) << more.out;
   const auto j = nlohmann::json::parse(testing::read_file(run_dir + "/eval.json"));
   EXPECT_EQ(j.at("training").at("episodes"), 100);
   EXPECT_GT(j.at("training").at("samples").get<int>(), 0);
