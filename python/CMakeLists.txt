@@ -38,5 +38,5 @@ if(SSLRL_BUILD_TESTS)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_pytest PROPERTIES
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SSLRL_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1"
-    TIMEOUT 600 LABELS python COST 800)  # COST: started among the first (tests/app/CMakeLists.txt)
+    TIMEOUT 600 LABELS python COST 24)  # COST: its rough seconds (tests/app/slow_tests.cmake)
 endif()

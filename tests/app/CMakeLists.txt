@@ -34,6 +34,8 @@ if(SSLRL_MPI AND SSLRL_MPIRUN AND NOT SSLRL_SANITIZE)
   add_test(NAME mpi_train_and_report_on_two_ranks
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:sslrl> ${SSLRL_MPIRUN}
                    ${CMAKE_CURRENT_BINARY_DIR}/mpi_test_scratch)
-  # COST: the longest tests start first (ctest has no timings yet in a fresh build directory).
-  set_tests_properties(mpi_train_and_report_on_two_ranks PROPERTIES TIMEOUT 900 COST 1000)
+  # COST: its rough seconds, so that it starts among the first (slow_tests.cmake).
+  set_tests_properties(mpi_train_and_report_on_two_ranks PROPERTIES TIMEOUT 900 COST 37)
 endif()
+# The longest discovered tests start first (read by ctest after gtest_discover_tests' list).
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_SOURCE_DIR}/slow_tests.cmake)

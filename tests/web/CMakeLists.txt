@@ -9,9 +9,9 @@ if(SSLRL_NODE AND EXISTS /usr/bin/chromium)
   add_test(NAME web.browser_viewer
     COMMAND ${SSLRL_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.mjs $<TARGET_FILE:sslrl>
             ${CMAKE_CURRENT_BINARY_DIR}/screenshots)
-  # Mostly waiting (a browser, a server and fixed pauses): started first (COST) so that it runs
-  # beside the other tests instead of alone at the end.
-  set_tests_properties(web.browser_viewer PROPERTIES TIMEOUT 180 COST 1000)
+  # Mostly waiting (a browser, a server and fixed pauses): it runs beside the other tests, started
+  # among the first (COST: its rough seconds, tests/app/slow_tests.cmake), not alone at the end.
+  set_tests_properties(web.browser_viewer PROPERTIES TIMEOUT 180 COST 17)
 else()
   # Missing tools must not pass silently: the test is there and fails, saying why.
   add_test(NAME web.browser_viewer
