@@ -116,10 +116,15 @@ if(SSLRL_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  add_subdirectory(tests)
 endif()
 
-# After enable_testing(): python/ registers its pytest suite with ctest.
+# After enable_testing(): python/ registers its pytest suite with ctest. Before tests/: Ninja
+# starts ready steps in the order they are written, and the module's one large unit, written
+# after the test files, was the last step of a clean build, alone on one core.
 if(SSLRL_BUILD_PYTHON)
   add_subdirectory(python)
+endif()
+
+if(SSLRL_BUILD_TESTS)
+  add_subdirectory(tests)
 endif()
