@@ -4,7 +4,6 @@
 # seconds under the sanitizers; ctest starts the costliest first. A name that no longer exists
 # is ignored (and the suite only loses this ordering).
 set(sslrl_slow_app_tests
-  TrainResume.ReportStopsOnCtrlCAndTheSameCommandContinues 40
   MainTrain.TrainsEvaluatesAndWritesEveryOutputFile 30
   MainInput.NumbersAreParsedStrictlyOnEveryCommand 27
   NetCommands.SuccessRateOverUdpMatchesInProcessWithinTheInterval 21
@@ -12,6 +11,7 @@ set(sslrl_slow_app_tests
   ShippedExperiments.ShortTrainingOnAKeeperExperimentBeatsARandomPolicy 15
   TrainResume.KilledAtAnyPointAndResumedIsBitIdenticalToAnUninterruptedRun 13
   NetCommands.LearnedModelPlaysThroughTheUdpPath 10
+  TrainResume.ReportStopsOnCtrlCAndTheSameCommandContinues 8
   Report.TinyBudgetWritesEveryPromisedFileAndReusesItsModels 7
   TrainResume.CtrlCFinishesTheRoundSavesAndSaysHowToResume 7
   TrainResume.HostileCheckpointFieldsAreRefusedWithOneLineAndExitTwo 6

@@ -240,14 +240,22 @@ TEST(TrainResume, ReportStopsOnCtrlCAndTheSameCommandContinues) {
   }
   const std::int64_t saved = testing::checkpoint_episodes(model);
   ASSERT_GE(saved, 500);
-  // The same command resumes from the checkpoint (stopped again here: 20000 episodes take long).
+  // The same command resumes from the checkpoint; stopped again as soon as it says so (20000
+  // episodes take long), it saves where it got to, never behind the checkpoint it resumed.
   Child c(args, dir.file("out.txt"), dir.file("err.txt"));
-  ASSERT_TRUE(wait_for_checkpoint(c, model, saved + 500));
+  const auto give_up = std::chrono::steady_clock::now() + 300s;
+  while (testing::read_file(dir.file("out.txt")).find("resuming from the checkpoint") == std::string::npos &&
+         !c.finished() && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::sleep_for(2ms);
+  }
+  ASSERT_NE(testing::read_file(dir.file("out.txt")).find("resuming from the checkpoint"), std::string::npos)
+      << testing::read_file(dir.file("out.txt")) << testing::read_file(dir.file("err.txt"));
   c.signal(SIGINT);
   EXPECT_EQ(c.exit_code(), 130);
-  EXPECT_NE(testing::read_file(dir.file("out.txt")).find("resuming from the checkpoint"), std::string::npos)
-      << testing::read_file(dir.file("out.txt"));
+  EXPECT_GE(testing::checkpoint_episodes(model), saved);
+  EXPECT_EQ(testing::checkpoint_episodes(model) % 20, 0) << "a whole round (episodes_per_round 20)";
   const std::string log = testing::read_file(dir.file("err.txt"));
+  EXPECT_NE(log.find("report interrupted by SIGINT"), std::string::npos) << log;
   EXPECT_EQ(log.find("error"), std::string::npos) << log;
 }
 
