@@ -97,8 +97,7 @@ void BM_Backprop_Exp1MinibatchEpoch(benchmark::State& state) {
       .precision = state.range(1) != 0 ? sslrl::rl::Precision::kFloat32 : sslrl::rl::Precision::kFloat64};
   for (auto _ : state) benchmark::DoNotOptimize(bp.train(m, x, t, sslrl::rl::no_mask(), config, 1e-3, rng));
   state.SetItemsProcessed(state.iterations() * 4096);
-  state.counters["samples"] = benchmark::Counter(static_cast<double>(state.iterations()) * 4096,
-                                                 benchmark::Counter::kIsRate);
+  state.counters["samples"] = rate(state.iterations() * 4096);
 }
 BENCHMARK(BM_Backprop_Exp1MinibatchEpoch)
     ->ArgNames({"threads", "float32"})
