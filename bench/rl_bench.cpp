@@ -5,10 +5,12 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "rl/backprop.hpp"
 #include "rl/chain_env.hpp"
+#include "rl/fast_exp.hpp"
 #include "rl/mlp.hpp"
 #include "rl/q_learning.hpp"
 #include "rl/rng.hpp"
@@ -76,6 +78,32 @@ void BM_MlpBackpropBatchEpoch1000(benchmark::State& state) {
   state.counters["samples"] = rate(state.iterations() * 1000);
 }
 BENCHMARK(BM_MlpBackpropBatchEpoch1000)->Arg(1)->Arg(2);
+
+// The hidden layer's sigmoid of one Experiment 1 decision, 125 rows x 40 neurons, on
+// pre-activations like the network's (|h| < 4). range(0) = 0: the element-wise expression
+// 1 / (1 + fast_exp(-c h)) as the network computed it before, a loop of fast_exp and a loop
+// of divisions (which the compiler vectorises), the baseline; 1: rl::sigmoid_f64, which
+// gives the same bits two lanes at a time (SSE2). Compare the two in the same run.
+void BM_Sigmoid_Exp1Hidden(benchmark::State& state) {
+  constexpr int kN = 125 * 40;
+  const RowMatrix h = random_rows(1, kN, 6) * 4.0;
+  std::vector<double> p(h.data(), h.data() + kN);
+  const bool vectorised = state.range(0) != 0;
+  for (auto _ : state) {
+    std::copy(h.data(), h.data() + kN, p.begin());
+    if (vectorised) {
+      sslrl::rl::sigmoid_f64(p.data(), kN, 1.0);
+    } else {
+      for (double& v : p) v = sslrl::rl::fast_exp(-1.0 * v);
+      for (double& v : p) v = 1.0 / (1.0 + v);
+    }
+    benchmark::DoNotOptimize(p.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * kN);
+  state.counters["values"] = rate(state.iterations() * kN);
+}
+BENCHMARK(BM_Sigmoid_Exp1Hidden)->ArgName("sse2")->Arg(0)->Arg(1);
 
 // Experiment 1's training as `sslrl train` does it: an epoch of mini-batches of 256 over 4096
 // samples with the 12-40-1 sigmoid network, the gradients spread over range(0) threads

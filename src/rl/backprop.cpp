@@ -42,12 +42,7 @@ template <class T>
 using Vec = Eigen::Matrix<T, Eigen::Dynamic, 1>;
 
 // The hidden layers' sigmoid in place, as Mlp::propagate computes it (the same bits).
-void sigmoid_in_place(Eigen::MatrixXd& h, double c) {
-  double* p = h.data();
-  const Eigen::Index n = h.size();
-  for (Eigen::Index i = 0; i < n; ++i) p[i] = fast_exp(-c * p[i]);
-  for (Eigen::Index i = 0; i < n; ++i) p[i] = 1.0 / (1.0 + p[i]);
-}
+void sigmoid_in_place(Eigen::MatrixXd& h, double c) { sigmoid_f64(h.data(), h.size(), c); }
 // The same in float, vectorised (rl::sigmoid_f32).
 void sigmoid_in_place(Eigen::MatrixXf& h, float c) { sigmoid_f32(h.data(), h.size(), c); }
 double exp_of(double x) { return fast_exp(x); }

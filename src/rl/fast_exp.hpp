@@ -109,4 +109,10 @@ inline float fast_expf(float x) {
 // clamps into selects and so vectorise the loop; the values are those of the plain loop.
 void sigmoid_f32(float* p, std::ptrdiff_t n, float c);
 
+// p[i] = 1 / (1 + fast_exp(-c p[i])) for i < n: the float64 sigmoid of Mlp::propagate and the
+// back-propagation, with the same bits as that scalar expression for every input that is not
+// NaN (a NaN stays a NaN). On x86-64 two doubles at a time in SSE2: the same IEEE operations
+// in the same order, lane by lane, with the table read one lane at a time.
+void sigmoid_f64(double* p, std::ptrdiff_t n, double c);
+
 }  // namespace sslrl::rl

@@ -203,12 +203,8 @@ void Mlp::propagate(MlpWorkspace& ws) const {
     if (!last || shape_.output == OutputActivation::kSigmoid) {
       // 1 / (1 + e^(-c h)) element by element, e^ by rl::fast_exp (the same bits on every
       // machine; Eigen's vectorised exp on baseline x86-64, SSE2, is about 1.7 times slower
-      // than a libm call, and fast_exp about 1.3 times faster: docs/performance.md), the
-      // divisions in a loop of their own, which the compiler vectorises.
-      double* h = out.data();
-      const Eigen::Index n = out.size();
-      for (Eigen::Index i = 0; i < n; ++i) h[i] = fast_exp(-c * h[i]);
-      for (Eigen::Index i = 0; i < n; ++i) h[i] = 1.0 / (1.0 + h[i]);
+      // than a libm call: docs/performance.md), two at a time in SSE2 (rl::sigmoid_f64).
+      sigmoid_f64(out.data(), out.size(), c);
     }
   }
 }

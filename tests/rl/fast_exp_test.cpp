@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -90,6 +92,42 @@ TEST(FastExpf, VectorisedSigmoidEqualsTheElementwiseExpression) {
     const float expected = 1.0f / (1.0f + fast_expf(-1.5f * p[i]));
     ASSERT_EQ(q[i], expected) << p[i];
   }
+}
+
+// The float64 sigmoid of the network (two lanes at a time in SSE2, the rest one by one) gives
+// the scalar expression's bits for every input that is not NaN: both sides of the clamps,
+// zeros, subnormals, infinities, the table's nodes and random bit patterns; an odd length runs
+// the scalar tail too. A NaN stays a NaN.
+TEST(FastExp, SigmoidF64GivesTheScalarExpressionsBitsForEveryInput) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> p = {0.0, -0.0, inf, -inf, 708.0, -708.0, 708.0000001, -708.0000001,
+                           std::numeric_limits<double>::denorm_min(), -std::numeric_limits<double>::denorm_min(),
+                           std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
+                           std::numeric_limits<double>::min(), 1e-300, -1e-300};
+  for (int k = -4000; k <= 4000; ++k) p.push_back(k * (0.6931471805599453 / 64));  // table nodes
+  for (double x = -750.0; x <= 750.0; x += 0.0137) p.push_back(x);
+  std::uint64_t state = 0x9e3779b97f4a7c15ULL;
+  for (int i = 0; i < 100000; ++i) {  // random bit patterns (splitmix64), NaNs skipped
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    const double x = std::bit_cast<double>(z ^ (z >> 31));
+    if (!std::isnan(x)) p.push_back(x);
+  }
+  if (p.size() % 2 == 0) p.push_back(0.25);
+  for (const double c : {1.0, 0.37, 2.5}) {
+    std::vector<double> q = p;
+    sigmoid_f64(q.data(), static_cast<std::ptrdiff_t>(q.size()), c);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double expected = 1.0 / (1.0 + fast_exp(-c * p[i]));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(q[i]), std::bit_cast<std::uint64_t>(expected))
+          << "x = " << p[i] << ", c = " << c << ", index " << i;
+    }
+  }
+  std::vector<double> nan(5, std::numeric_limits<double>::quiet_NaN());
+  nan[2] = 0.5;
+  sigmoid_f64(nan.data(), 5, 1.0);
+  for (std::size_t i = 0; i < nan.size(); ++i) EXPECT_EQ(std::isnan(nan[i]), i != 2) << i;
 }
 
 }  // namespace
