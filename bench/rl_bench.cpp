@@ -82,17 +82,25 @@ BENCHMARK(BM_MlpBackpropBatchEpoch1000)->Arg(1)->Arg(2);
 // The hidden layer's sigmoid of one Experiment 1 decision, 125 rows x 40 neurons, on
 // pre-activations like the network's (|h| < 4). range(0) = 0: the element-wise expression
 // 1 / (1 + fast_exp(-c h)) as the network computed it before, a loop of fast_exp and a loop
-// of divisions (which the compiler vectorises), the baseline; 1: rl::sigmoid_f64, which
-// gives the same bits two lanes at a time (SSE2). Compare the two in the same run.
+// of divisions (which the compiler vectorises), the baseline; 2 and 4: rl::sigmoid_f64's SSE2
+// and AVX2 paths, which give the same bits two and four lanes at a time (4 is skipped on a
+// CPU without AVX2). Compare them in the same run.
 void BM_Sigmoid_Exp1Hidden(benchmark::State& state) {
+  namespace detail = sslrl::rl::fast_exp_detail;
   constexpr int kN = 125 * 40;
   const RowMatrix h = random_rows(1, kN, 6) * 4.0;
   std::vector<double> p(h.data(), h.data() + kN);
-  const bool vectorised = state.range(0) != 0;
+  const auto lanes = state.range(0);
+  if (lanes == 4 && !detail::has_avx2()) {
+    state.SkipWithError("this CPU has no AVX2");
+    return;
+  }
   for (auto _ : state) {
     std::copy(h.data(), h.data() + kN, p.begin());
-    if (vectorised) {
-      sslrl::rl::sigmoid_f64(p.data(), kN, 1.0);
+    if (lanes == 2) {
+      detail::sigmoid_f64_sse2(p.data(), kN, 1.0);
+    } else if (lanes == 4) {
+      detail::sigmoid_f64_avx2(p.data(), kN, 1.0);
     } else {
       for (double& v : p) v = sslrl::rl::fast_exp(-1.0 * v);
       for (double& v : p) v = 1.0 / (1.0 + v);
@@ -103,7 +111,7 @@ void BM_Sigmoid_Exp1Hidden(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kN);
   state.counters["values"] = rate(state.iterations() * kN);
 }
-BENCHMARK(BM_Sigmoid_Exp1Hidden)->ArgName("sse2")->Arg(0)->Arg(1);
+BENCHMARK(BM_Sigmoid_Exp1Hidden)->ArgName("lanes")->Arg(0)->Arg(2)->Arg(4);
 
 // Experiment 1's training as `sslrl train` does it: an epoch of mini-batches of 256 over 4096
 // samples with the 12-40-1 sigmoid network, the gradients spread over range(0) threads

@@ -3,6 +3,7 @@ add_library(sslrl_rl
   mlp.cpp
   backprop.cpp
   fast_exp.cpp
+  products.cpp
   thread_pool.cpp
   replay_buffer.cpp
   learner.cpp

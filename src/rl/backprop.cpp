@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "rl/fast_exp.hpp"
+#include "rl/products.hpp"
 
 namespace sslrl::rl {
 
@@ -105,7 +106,11 @@ void forward_layers(const Net<T>& net, const Eigen::Ref<const RowMatrix>& inputs
   for (std::size_t l = 0; l < count; ++l) {
     Mat<T>& a = act[l + 1];
     a.resize(inputs.rows(), net.weights[l].rows());
-    a.noalias() = act[l] * net.weights[l].transpose();
+    if constexpr (std::is_same_v<T, double>) {
+      product_abt(act[l], net.weights[l], a);  // a = act * W^T with Eigen's bits
+    } else {
+      a.noalias() = act[l] * net.weights[l].transpose();
+    }
     a.rowwise() += net.biases[l].transpose();
     if (l + 1 < layers || net.output == OutputActivation::kSigmoid) sigmoid_in_place(a, c);
   }
@@ -115,10 +120,15 @@ void forward_layers(const Net<T>& net, const Eigen::Ref<const RowMatrix>& inputs
 // and bias gradients (sums over the rows) and, below it, the delta of the layer before.
 template <class T>
 void backward_from(const Net<T>& net, const std::vector<Mat<T>>& act, std::vector<Mat<T>>& delta,
-                   std::size_t top, T c, std::vector<Mat<T>>& gw, std::vector<Vec<T>>& gb) {
+                   std::size_t top, T c, std::vector<Mat<T>>& gw, std::vector<Vec<T>>& gb,
+                   std::vector<double>& scratch) {
   for (std::size_t l = top + 1; l-- > 0;) {
     const Mat<T>& d = delta[l];
-    gw[l].noalias() = d.transpose() * act[l];
+    if constexpr (std::is_same_v<T, double>) {
+      product_atb(d, act[l], gw[l], scratch);  // gw = d^T * act with Eigen's bits
+    } else {
+      gw[l].noalias() = d.transpose() * act[l];
+    }
     gb[l].noalias() = d.colwise().sum().transpose();
     if (l > 0) {
       Mat<T>& d_prev = delta[l - 1];
@@ -267,7 +277,8 @@ double Backprop::chunk_gradients(const NetT& net, const Eigen::Ref<const RowMatr
     // d phi / dh = c phi (1 - phi) for phi = 1 / (1 + exp(-c h)).
     d_out.array() *= c * y.array() * (T(1) - y.array());
   }
-  backward_from(net, w.act, w.delta, layers - 1, c, weight_sums<T>(w, out), bias_sums<T>(w, out));
+  backward_from(net, w.act, w.delta, layers - 1, c, weight_sums<T>(w, out), bias_sums<T>(w, out),
+                w.transposed);
   widen_sums<T>(w, out);
   return loss_sum;
 }
@@ -335,7 +346,7 @@ double Backprop::chunk_gradients_one_hot(const NetT& net, const Eigen::Ref<const
     d_prev.resize(n, hidden);
     d_prev = (wt.array().colwise() * d.array()).matrix();
     d_prev.array() *= c * a.array() * (T(1) - a.array());
-    backward_from(net, act, w.delta, top - 1, c, gws, gbs);
+    backward_from(net, act, w.delta, top - 1, c, gws, gbs, w.transposed);
   }
   widen_sums<T>(w, out);
   return loss_sum;

@@ -170,6 +170,7 @@ class Backprop {
     Eigen::Matrix<T, Eigen::Dynamic, 1> d_taken;
     std::vector<Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>> gw;
     std::vector<Eigen::Matrix<T, Eigen::Dynamic, 1>> gb;
+    std::vector<double> transposed;  // rl::product_atb's copy of a delta
   };
   struct ChunkWorkspace {
     Buffers<double> f64;

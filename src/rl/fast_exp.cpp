@@ -1,7 +1,7 @@
 #include "rl/fast_exp.hpp"
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
+#if defined(__x86_64__)
+#include <immintrin.h>
 #endif
 
 namespace sslrl::rl {
@@ -12,12 +12,13 @@ void sigmoid_f32(float* p, std::ptrdiff_t n, float c) {
 
 namespace {
 
-#if defined(__SSE2__)
+#if defined(__x86_64__)
+using fast_exp_detail::kTable;
+
 // fast_exp() on two lanes, step for step. The scalar code's integer work on k, in 64-bit lanes:
 // j = k & 63 is the low six bits of `shifted`; (e << 52) keeps e's low 12 bits, which are bits
 // 6..17 of k and of `shifted`, so it is (bits >> 6) << 52 with logical shifts.
 __m128d fast_exp_2(__m128d x) {
-  using fast_exp_detail::kTable;
   // max(lo, x) and min(hi, x) return x itself when x is NaN, as std::clamp does.
   x = _mm_min_pd(_mm_set1_pd(708.0), _mm_max_pd(_mm_set1_pd(-708.0), x));
   const __m128d shifter = _mm_set1_pd(0x1.8p52);
@@ -39,21 +40,82 @@ __m128d fast_exp_2(__m128d x) {
   const __m128d scaled = _mm_castsi128_pd(_mm_add_epi64(_mm_castpd_si128(t), exponent));
   return _mm_add_pd(scaled, _mm_mul_pd(scaled, poly));
 }
+
+// The same four lanes at a time with AVX2 (its gather reads the table). Only the width
+// differs: no fused multiply-add (not enabled here, and -ffp-contract=off), the same IEEE
+// operations in the same order, so the same bits.
+__attribute__((target("avx2"))) __m256d fast_exp_4(__m256d x) {
+  x = _mm256_min_pd(_mm256_set1_pd(708.0), _mm256_max_pd(_mm256_set1_pd(-708.0), x));
+  const __m256d shifter = _mm256_set1_pd(0x1.8p52);
+  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(92.332482616893656877)), shifter);
+  const __m256d kd = _mm256_sub_pd(shifted, shifter);
+  const __m256i bits = _mm256_castpd_si256(shifted);
+  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(kd, _mm256_set1_pd(0x1.62e42fefp-7))),
+                                  _mm256_mul_pd(kd, _mm256_set1_pd(0x1.473de6af278edp-40)));
+  __m256d q = _mm256_add_pd(_mm256_set1_pd(1.0 / 24.0), _mm256_mul_pd(r, _mm256_set1_pd(1.0 / 120.0)));
+  q = _mm256_add_pd(_mm256_set1_pd(1.0 / 6.0), _mm256_mul_pd(r, q));
+  q = _mm256_add_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(r, q));
+  q = _mm256_add_pd(_mm256_set1_pd(1.0), _mm256_mul_pd(r, q));
+  const __m256d poly = _mm256_mul_pd(r, q);
+  const __m256i j = _mm256_and_si256(bits, _mm256_set1_epi64x(63));
+  const __m256d t = _mm256_i64gather_pd(kTable.data(), j, 8);
+  const __m256i exponent = _mm256_slli_epi64(_mm256_srli_epi64(bits, 6), 52);
+  const __m256d scaled = _mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(t), exponent));
+  return _mm256_add_pd(scaled, _mm256_mul_pd(scaled, poly));
+}
 #endif
+
+void sigmoid_f64_scalar(double* p, std::ptrdiff_t from, std::ptrdiff_t n, double c) {
+  for (std::ptrdiff_t i = from; i < n; ++i) p[i] = 1.0 / (1.0 + fast_exp(-c * p[i]));
+}
 
 }  // namespace
 
-void sigmoid_f64(double* p, std::ptrdiff_t n, double c) {
-  std::ptrdiff_t i = 0;
-#if defined(__SSE2__)
+namespace fast_exp_detail {
+
+#if defined(__x86_64__)
+void sigmoid_f64_sse2(double* p, std::ptrdiff_t n, double c) {
   const __m128d minus_c = _mm_set1_pd(-c);
   const __m128d one = _mm_set1_pd(1.0);
+  std::ptrdiff_t i = 0;
   for (; i + 2 <= n; i += 2) {
     const __m128d e = fast_exp_2(_mm_mul_pd(minus_c, _mm_loadu_pd(p + i)));
     _mm_storeu_pd(p + i, _mm_div_pd(one, _mm_add_pd(one, e)));
   }
+  sigmoid_f64_scalar(p, i, n, c);
+}
+
+__attribute__((target("avx2"))) void sigmoid_f64_avx2(double* p, std::ptrdiff_t n, double c) {
+  const __m256d minus_c = _mm256_set1_pd(-c);
+  const __m256d one = _mm256_set1_pd(1.0);
+  std::ptrdiff_t i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const __m256d e = fast_exp_4(_mm256_mul_pd(minus_c, _mm256_loadu_pd(p + i)));
+    _mm256_storeu_pd(p + i, _mm256_div_pd(one, _mm256_add_pd(one, e)));
+  }
+  sigmoid_f64_scalar(p, i, n, c);
+}
+
+bool has_avx2() {
+  static const bool yes = __builtin_cpu_supports("avx2") != 0;
+  return yes;
+}
+#else
+bool has_avx2() { return false; }
 #endif
-  for (; i < n; ++i) p[i] = 1.0 / (1.0 + fast_exp(-c * p[i]));
+
+}  // namespace fast_exp_detail
+
+void sigmoid_f64(double* p, std::ptrdiff_t n, double c) {
+#if defined(__x86_64__)
+  if (fast_exp_detail::has_avx2()) {
+    fast_exp_detail::sigmoid_f64_avx2(p, n, c);
+  } else {
+    fast_exp_detail::sigmoid_f64_sse2(p, n, c);
+  }
+#else
+  sigmoid_f64_scalar(p, 0, n, c);
+#endif
 }
 
 }  // namespace sslrl::rl

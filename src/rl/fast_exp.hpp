@@ -111,8 +111,19 @@ void sigmoid_f32(float* p, std::ptrdiff_t n, float c);
 
 // p[i] = 1 / (1 + fast_exp(-c p[i])) for i < n: the float64 sigmoid of Mlp::propagate and the
 // back-propagation, with the same bits as that scalar expression for every input that is not
-// NaN (a NaN stays a NaN). On x86-64 two doubles at a time in SSE2: the same IEEE operations
-// in the same order, lane by lane, with the table read one lane at a time.
+// NaN (a NaN stays a NaN). On x86-64 four doubles at a time with AVX2 where the CPU has it,
+// else two in SSE2: in both the same IEEE operations in the same order, lane by lane (no fused
+// multiply-add), so every machine gets the same bits; only the speed differs.
 void sigmoid_f64(double* p, std::ptrdiff_t n, double c);
+
+namespace fast_exp_detail {
+// sigmoid_f64's two vector paths, for tests and benchmarks to run each; call the AVX2 one only
+// where has_avx2().
+#if defined(__x86_64__)
+void sigmoid_f64_sse2(double* p, std::ptrdiff_t n, double c);
+void sigmoid_f64_avx2(double* p, std::ptrdiff_t n, double c);
+#endif
+bool has_avx2();
+}  // namespace fast_exp_detail
 
 }  // namespace sslrl::rl

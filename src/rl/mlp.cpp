@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rl/fast_exp.hpp"
+#include "rl/products.hpp"
 #include "rl/rng.hpp"
 
 namespace sslrl::rl {
@@ -197,7 +198,7 @@ void Mlp::propagate(MlpWorkspace& ws) const {
   const double c = shape_.c;
   for (std::size_t l = 0; l < layers; ++l) {
     Eigen::MatrixXd& out = ws.act_[l + 1];
-    out.noalias() = ws.act_[l] * weights_[l].transpose();
+    product_abt(ws.act_[l], weights_[l], out);  // out = act * W^T, Eigen's bits
     out.rowwise() += biases_[l].transpose();
     const bool last = l + 1 == layers;
     if (!last || shape_.output == OutputActivation::kSigmoid) {

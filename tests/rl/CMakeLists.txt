@@ -6,6 +6,7 @@ sslrl_add_test_suite(rl_tests
     rng_test.cpp
     mlp_test.cpp
     fast_exp_test.cpp
+    products_test.cpp
     backprop_test.cpp
     thread_pool_test.cpp
     replay_buffer_test.cpp

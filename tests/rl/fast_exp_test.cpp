@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace sslrl::rl {
@@ -94,10 +95,21 @@ TEST(FastExpf, VectorisedSigmoidEqualsTheElementwiseExpression) {
   }
 }
 
-// The float64 sigmoid of the network (two lanes at a time in SSE2, the rest one by one) gives
-// the scalar expression's bits for every input that is not NaN: both sides of the clamps,
-// zeros, subnormals, infinities, the table's nodes and random bit patterns; an odd length runs
-// the scalar tail too. A NaN stays a NaN.
+// The float64 sigmoid of the network gives the scalar expression's bits for every input that
+// is not NaN: both sides of the clamps, zeros, subnormals, infinities, the table's nodes and
+// random bit patterns; a length of 4k + 3 runs the scalar tail too. A NaN stays a NaN. Each
+// vector path is checked that this machine can run (SSE2 always on x86-64, AVX2 where the CPU
+// has it), besides sigmoid_f64 itself, so the same bits hold whichever one a machine picks.
+using SigmoidFn = void (*)(double*, std::ptrdiff_t, double);
+std::vector<std::pair<const char*, SigmoidFn>> sigmoid_paths() {
+  std::vector<std::pair<const char*, SigmoidFn>> paths = {{"sigmoid_f64", &sigmoid_f64}};
+#if defined(__x86_64__)
+  paths.emplace_back("sse2", &fast_exp_detail::sigmoid_f64_sse2);
+  if (fast_exp_detail::has_avx2()) paths.emplace_back("avx2", &fast_exp_detail::sigmoid_f64_avx2);
+#endif
+  return paths;
+}
+
 TEST(FastExp, SigmoidF64GivesTheScalarExpressionsBitsForEveryInput) {
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> p = {0.0, -0.0, inf, -inf, 708.0, -708.0, 708.0000001, -708.0000001,
@@ -114,20 +126,22 @@ TEST(FastExp, SigmoidF64GivesTheScalarExpressionsBitsForEveryInput) {
     const double x = std::bit_cast<double>(z ^ (z >> 31));
     if (!std::isnan(x)) p.push_back(x);
   }
-  if (p.size() % 2 == 0) p.push_back(0.25);
-  for (const double c : {1.0, 0.37, 2.5}) {
-    std::vector<double> q = p;
-    sigmoid_f64(q.data(), static_cast<std::ptrdiff_t>(q.size()), c);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double expected = 1.0 / (1.0 + fast_exp(-c * p[i]));
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(q[i]), std::bit_cast<std::uint64_t>(expected))
-          << "x = " << p[i] << ", c = " << c << ", index " << i;
+  while (p.size() % 4 != 3) p.push_back(0.25);
+  for (const auto& [name, sigmoid] : sigmoid_paths()) {
+    for (const double c : {1.0, 0.37, 2.5}) {
+      std::vector<double> q = p;
+      sigmoid(q.data(), static_cast<std::ptrdiff_t>(q.size()), c);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double expected = 1.0 / (1.0 + fast_exp(-c * p[i]));
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(q[i]), std::bit_cast<std::uint64_t>(expected))
+            << name << ": x = " << p[i] << ", c = " << c << ", index " << i;
+      }
     }
+    std::vector<double> nan(7, std::numeric_limits<double>::quiet_NaN());
+    nan[2] = 0.5;
+    sigmoid(nan.data(), 7, 1.0);
+    for (std::size_t i = 0; i < nan.size(); ++i) EXPECT_EQ(std::isnan(nan[i]), i != 2) << name << " " << i;
   }
-  std::vector<double> nan(5, std::numeric_limits<double>::quiet_NaN());
-  nan[2] = 0.5;
-  sigmoid_f64(nan.data(), 5, 1.0);
-  for (std::size_t i = 0; i < nan.size(); ++i) EXPECT_EQ(std::isnan(nan[i]), i != 2) << i;
 }
 
 }  // namespace

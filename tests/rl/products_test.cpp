@@ -1,0 +1,79 @@
+#include "rl/products.hpp"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include "rl/fast_exp.hpp"
+#include "rl/rng.hpp"
+
+namespace sslrl::rl {
+namespace {
+
+Eigen::MatrixXd random_matrix(Eigen::Index rows, Eigen::Index cols, Rng& rng) {
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = rng.uniform(-2.0, 2.0);
+  return m;
+}
+
+// Bit for bit, not within a tolerance: the products must not change a trained model.
+::testing::AssertionResult same_bits(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y) {
+  if (x.rows() != y.rows() || x.cols() != y.cols()) return ::testing::AssertionFailure() << "shape";
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (std::bit_cast<std::uint64_t>(x.data()[i]) != std::bit_cast<std::uint64_t>(y.data()[i])) {
+      return ::testing::AssertionFailure() << "element " << i << ": " << x.data()[i] << " vs " << y.data()[i];
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+std::vector<Eigen::Index> sizes() {
+  std::vector<Eigen::Index> s;
+  for (Eigen::Index v = 1; v <= 20; ++v) s.push_back(v);
+  for (const Eigen::Index v : {23, 31, 40, 41, 42, 43, 63, 64, 65, 66, 67, 125, 127, 128, 129, 130})
+    s.push_back(v);
+  return s;
+}
+
+// Every shape from 1 to 20 in each dimension and around the network's (40 hidden, 64-row
+// chunks, 125-row decisions, depth 128 and 129 at the kernel's limit): both products equal
+// Eigen's own expressions bit for bit, whether the AVX2 kernel or Eigen computed them.
+TEST(Products, GiveTheBitsOfEigensProductForEveryShape) {
+  Rng rng(11);
+  std::vector<double> scratch;
+  int kernel_shapes = 0;
+  for (const Eigen::Index n : sizes()) {
+    for (const Eigen::Index m : sizes()) {
+      for (const Eigen::Index k : sizes()) {
+        if (n * m * k > 400000) continue;
+        kernel_shapes += products_detail::kernel_shape(n, m, k) ? 1 : 0;
+        const Eigen::MatrixXd a = random_matrix(n, k, rng), b = random_matrix(m, k, rng);
+        Eigen::MatrixXd ours, eigen;
+        product_abt(a, b, ours);
+        eigen.noalias() = a * b.transpose();
+        ASSERT_TRUE(same_bits(ours, eigen)) << "a b^T, n " << n << " m " << m << " k " << k;
+        const Eigen::MatrixXd at = random_matrix(k, n, rng), bt = random_matrix(k, m, rng);
+        product_atb(at, bt, ours, scratch);
+        eigen.noalias() = at.transpose() * bt;
+        ASSERT_TRUE(same_bits(ours, eigen)) << "a^T b, n " << n << " m " << m << " k " << k;
+      }
+    }
+  }
+  EXPECT_GT(kernel_shapes, 10000);
+  if (!fast_exp_detail::has_avx2()) GTEST_SKIP() << "no AVX2 here: every product was Eigen's";
+}
+
+// The shapes that carry the work of Experiment 1's training and decisions go to the kernel.
+TEST(Products, TheNetworksShapesGoToTheKernel) {
+  EXPECT_TRUE(products_detail::kernel_shape(64, 40, 12));   // forward, a 64-row chunk
+  EXPECT_TRUE(products_detail::kernel_shape(40, 12, 64));   // weight gradient of that chunk
+  EXPECT_TRUE(products_detail::kernel_shape(125, 40, 12));  // a decision's 125 rows
+  EXPECT_FALSE(products_detail::kernel_shape(1, 40, 12));   // one row: Eigen's gemv
+  EXPECT_FALSE(products_detail::kernel_shape(66, 40, 12));  // 2 rows past the panels: GEBP's other order
+  EXPECT_FALSE(products_detail::kernel_shape(64, 40, 129)); // deeper than shown
+}
+
+}  // namespace
+}  // namespace sslrl::rl
