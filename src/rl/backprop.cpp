@@ -416,6 +416,28 @@ double Backprop::dense_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatri
   });
 }
 
+double Backprop::dense_gradients_of_rows(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                                         const Eigen::Ref<const RowMatrix>& targets,
+                                         std::span<const int> rows) {
+  const Net<double> net64{mlp.all_weights(), mlp.all_biases(), mlp.scaling(), shape_.output};
+  const bool f32 = precision_ == Precision::kFloat32;
+  if (f32) round_network(mlp);
+  const Net<float> net32{weights32_, biases32_, mlp.scaling(), shape_.output};
+  const auto none = no_mask();
+  return over_chunks(static_cast<Eigen::Index>(rows.size()),
+                     [&](Eigen::Index first, Eigen::Index count, ChunkWorkspace& w, Gradients& out) {
+                       w.inputs.resize(count, inputs.cols());
+                       w.targets.resize(count, targets.cols());
+                       for (Eigen::Index k = 0; k < count; ++k) {
+                         const Eigen::Index i = rows[static_cast<std::size_t>(first + k)];
+                         w.inputs.row(k) = inputs.row(i);
+                         w.targets.row(k) = targets.row(i);
+                       }
+                       return f32 ? chunk_gradients(net32, w.inputs, w.targets, none, w.f32, out)
+                                  : chunk_gradients(net64, w.inputs, w.targets, none, w.f64, out);
+                     });
+}
+
 double Backprop::one_hot_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                                    std::span<const Eigen::Index> action,
                                    const Eigen::Ref<const Eigen::VectorXd>& taken) {
@@ -498,11 +520,11 @@ double Backprop::minibatch_epoch(Mlp& mlp, const Eigen::Ref<const RowMatrix>& in
   double weighted = 0.0;
   for (Eigen::Index start = 0; start < n; start += batch) {
     const Eigen::Index b = std::min<Eigen::Index>(batch, n - start);
-    batch_inputs_.resize(b, inputs.cols());
     double loss = 0.0;
     if (one_hot) {
       // Every mask row one-hot (train() found action_ and taken_): gather only the inputs,
       // the actions and their targets, not the |A|-wide target and mask rows.
+      batch_inputs_.resize(b, inputs.cols());
       batch_action_.resize(static_cast<std::size_t>(b));
       batch_taken_.resize(b);
       for (Eigen::Index k = 0; k < b; ++k) {
@@ -513,17 +535,23 @@ double Backprop::minibatch_epoch(Mlp& mlp, const Eigen::Ref<const RowMatrix>& in
       }
       loss = one_hot_gradients(mlp, batch_inputs_, batch_action_, batch_taken_);
       apply(mlp, eta);
+    } else if (!masked) {
+      // The chunks gather their own rows, on the pool's threads.
+      loss = dense_gradients_of_rows(
+          mlp, inputs, targets,
+          std::span<const int>(order_).subspan(static_cast<std::size_t>(start), static_cast<std::size_t>(b)));
+      apply(mlp, eta);
     } else {
+      batch_inputs_.resize(b, inputs.cols());
       batch_targets_.resize(b, targets.cols());
-      if (masked) batch_mask_.resize(b, mask.cols());
+      batch_mask_.resize(b, mask.cols());
       for (Eigen::Index k = 0; k < b; ++k) {
         const Eigen::Index i = order_[static_cast<std::size_t>(start + k)];
         batch_inputs_.row(k) = inputs.row(i);
         batch_targets_.row(k) = targets.row(i);
-        if (masked) batch_mask_.row(k) = mask.row(i);
+        batch_mask_.row(k) = mask.row(i);
       }
-      loss = masked ? batch_update(mlp, batch_inputs_, batch_targets_, batch_mask_, eta)
-                    : batch_update(mlp, batch_inputs_, batch_targets_, mask, eta);
+      loss = batch_update(mlp, batch_inputs_, batch_targets_, batch_mask_, eta);
     }
     weighted += loss * static_cast<double>(b);
   }

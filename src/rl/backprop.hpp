@@ -175,6 +175,7 @@ class Backprop {
   struct ChunkWorkspace {
     Buffers<double> f64;
     Buffers<float> f32;
+    RowMatrix inputs, targets;  // the chunk's rows of an unmasked mini-batch, gathered here
   };
   // Runs chunk_fn(first row, rows, workspace, gradients) -> sum of loss terms on every chunk
   // (over the pool), then adds the chunks in order into grad_ / n. Returns the mean loss L.
@@ -185,6 +186,11 @@ class Backprop {
   double dense_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                          const Eigen::Ref<const RowMatrix>& targets,
                          const Eigen::Ref<const RowMatrix>& mask);
+  // dense_gradients() of rows[0], rows[1], ... of unmasked samples, each chunk's rows gathered
+  // by the worker that computes it (a mini-batch's gather is then on all threads).
+  double dense_gradients_of_rows(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
+                                 const Eigen::Ref<const RowMatrix>& targets,
+                                 std::span<const int> rows);
   double one_hot_gradients(const Mlp& mlp, const Eigen::Ref<const RowMatrix>& inputs,
                            std::span<const Eigen::Index> action,
                            const Eigen::Ref<const Eigen::VectorXd>& taken);
