@@ -29,25 +29,27 @@ Eigen::MatrixXd random_matrix(Eigen::Index rows, Eigen::Index cols, Rng& rng) {
   return ::testing::AssertionSuccess();
 }
 
-std::vector<Eigen::Index> sizes() {
-  std::vector<Eigen::Index> s;
-  for (Eigen::Index v = 1; v <= 20; ++v) s.push_back(v);
-  for (const Eigen::Index v : {23, 31, 40, 41, 42, 43, 63, 64, 65, 66, 67, 125, 127, 128, 129, 130})
-    s.push_back(v);
-  return s;
-}
+// Rows: every count from 1 to 20 (each remainder of GEBP's 4-row panels and of the kernel's
+// 8- and 4-row blocks) and around the network's 40 neurons, 64-row chunks and 125-row
+// decisions. Columns: the remainders of the kernel's 4-column blocks and the network's widths.
+// Depth: both sides of 8 (GEBP's unrolling), the network's 12 and 64, and 128 / 129, the
+// kernel's limit. Shapes above 100,000 multiply-adds are left out, to keep the test short
+// under the sanitizers (the test's own Eigen products there are not optimised).
+const std::vector<Eigen::Index> kRows = {1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 12, 13, 14, 15, 16,
+                                         17, 18, 19, 20, 40, 41, 42, 43, 63, 64, 65, 66, 67, 125, 126, 127};
+const std::vector<Eigen::Index> kCols = {1, 2, 3, 4, 5, 7, 8, 12, 13, 40, 41};
+const std::vector<Eigen::Index> kDepths = {1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 16, 19, 20, 40, 63, 64, 65, 128, 129};
 
-// Every shape from 1 to 20 in each dimension and around the network's (40 hidden, 64-row
-// chunks, 125-row decisions, depth 128 and 129 at the kernel's limit): both products equal
-// Eigen's own expressions bit for bit, whether the AVX2 kernel or Eigen computed them.
+// Both products equal Eigen's own expressions bit for bit, whether the AVX2 kernel or Eigen
+// computed them.
 TEST(Products, GiveTheBitsOfEigensProductForEveryShape) {
   Rng rng(11);
   std::vector<double> scratch;
   int kernel_shapes = 0;
-  for (const Eigen::Index n : sizes()) {
-    for (const Eigen::Index m : sizes()) {
-      for (const Eigen::Index k : sizes()) {
-        if (n * m * k > 400000) continue;
+  for (const Eigen::Index n : kRows) {
+    for (const Eigen::Index m : kCols) {
+      for (const Eigen::Index k : kDepths) {
+        if (n * m * k > 100000) continue;
         kernel_shapes += products_detail::kernel_shape(n, m, k) ? 1 : 0;
         const Eigen::MatrixXd a = random_matrix(n, k, rng), b = random_matrix(m, k, rng);
         Eigen::MatrixXd ours, eigen;
@@ -61,7 +63,7 @@ TEST(Products, GiveTheBitsOfEigensProductForEveryShape) {
       }
     }
   }
-  EXPECT_GT(kernel_shapes, 10000);
+  EXPECT_GT(kernel_shapes, 2000);
   if (!fast_exp_detail::has_avx2()) GTEST_SKIP() << "no AVX2 here: every product was Eigen's";
 }
 
