@@ -133,7 +133,11 @@ void backward_from(const Net<T>& net, const std::vector<Mat<T>>& act, std::vecto
     if (l > 0) {
       Mat<T>& d_prev = delta[l - 1];
       d_prev.resize(d.rows(), net.weights[l].cols());
-      d_prev.noalias() = d * net.weights[l];
+      if constexpr (std::is_same_v<T, double>) {
+        product_ab(d, net.weights[l], d_prev);  // d_prev = d * W with Eigen's bits
+      } else {
+        d_prev.noalias() = d * net.weights[l];
+      }
       d_prev.array() *= c * act[l].array() * (T(1) - act[l].array());
     }
   }

@@ -112,6 +112,19 @@ void product_abt(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Matr
 #endif
 }
 
+void product_ab(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& dst) {
+  const Eigen::Index n = a.rows(), m = b.cols(), k = a.cols();
+  if (b.rows() != k || !use_kernel(n, m, k)) {
+    dst.noalias() = a * b;
+    return;
+  }
+#if defined(__x86_64__)
+  dst.resize(n, m);
+  // A(i, p) = a(i, p); B(j, p) = b(p, j).
+  kernel_avx2(a.data(), n, b.data(), k, 1, dst.data(), n, n, m, k);
+#endif
+}
+
 void product_atb(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& dst,
                  std::vector<double>& scratch) {
   const Eigen::Index n = a.cols(), m = b.cols(), k = a.rows();

@@ -1,8 +1,9 @@
 #pragma once
-// The network's two large matrix products in double, with the bits of Eigen's (3.4) and,
-// where the CPU has AVX2, about twice as fast (docs/performance.md):
+// The network's three matrix products in double, with the bits of Eigen's (3.4) and, where
+// the CPU has AVX2, about twice as fast (docs/performance.md):
 //   dst = a * b^T   (a layer's pre-activations: rows x inputs times the weights transposed)
 //   dst = a^T * b   (a layer's weight gradient: deltas transposed times the activations)
+//   dst = a * b     (the delta of the layer below: deltas times the weights)
 // Eigen computes these shapes with its blocked kernel (GEBP), which on baseline x86-64 adds
 // each output's products in order, k = 0, 1, ..., from 0 (tests/rl/products_test.cpp checks
 // this shape by shape). Our AVX2 kernel adds them in the same order, four outputs at a time,
@@ -17,6 +18,9 @@ namespace sslrl::rl {
 
 // dst = a * b.transpose().
 void product_abt(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& dst);
+
+// dst = a * b.
+void product_ab(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& dst);
 
 // dst = a.transpose() * b; `scratch` holds a transposed copy of a for the AVX2 kernel.
 void product_atb(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::MatrixXd& dst,

@@ -40,8 +40,8 @@ const std::vector<Eigen::Index> kRows = {1,  2,  3,  4,  5,  6,  7,  8,  9,  10,
 const std::vector<Eigen::Index> kCols = {1, 2, 3, 4, 5, 7, 8, 12, 13, 40, 41};
 const std::vector<Eigen::Index> kDepths = {1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 16, 19, 20, 40, 63, 64, 65, 128, 129};
 
-// Both products equal Eigen's own expressions bit for bit, whether the AVX2 kernel or Eigen
-// computed them.
+// The three products equal Eigen's own expressions bit for bit, whether the AVX2 kernel or
+// Eigen computed them.
 TEST(Products, GiveTheBitsOfEigensProductForEveryShape) {
   Rng rng(11);
   std::vector<double> scratch;
@@ -56,6 +56,10 @@ TEST(Products, GiveTheBitsOfEigensProductForEveryShape) {
         product_abt(a, b, ours);
         eigen.noalias() = a * b.transpose();
         ASSERT_TRUE(same_bits(ours, eigen)) << "a b^T, n " << n << " m " << m << " k " << k;
+        const Eigen::MatrixXd bn = random_matrix(k, m, rng);
+        product_ab(a, bn, ours);
+        eigen.noalias() = a * bn;
+        ASSERT_TRUE(same_bits(ours, eigen)) << "a b, n " << n << " m " << m << " k " << k;
         const Eigen::MatrixXd at = random_matrix(k, n, rng), bt = random_matrix(k, m, rng);
         product_atb(at, bt, ours, scratch);
         eigen.noalias() = at.transpose() * bt;
@@ -71,6 +75,7 @@ TEST(Products, GiveTheBitsOfEigensProductForEveryShape) {
 TEST(Products, TheNetworksShapesGoToTheKernel) {
   EXPECT_TRUE(products_detail::kernel_shape(64, 40, 12));   // forward, a 64-row chunk
   EXPECT_TRUE(products_detail::kernel_shape(40, 12, 64));   // weight gradient of that chunk
+  EXPECT_TRUE(products_detail::kernel_shape(64, 40, 1));    // the hidden delta: deltas x W_out
   EXPECT_TRUE(products_detail::kernel_shape(125, 40, 12));  // a decision's 125 rows
   EXPECT_FALSE(products_detail::kernel_shape(1, 40, 12));   // one row: Eigen's gemv
   EXPECT_FALSE(products_detail::kernel_shape(66, 40, 12));  // 2 rows past the panels: GEBP's other order
