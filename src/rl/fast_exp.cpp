@@ -13,20 +13,20 @@ void sigmoid_f32(float* p, std::ptrdiff_t n, float c) {
 namespace {
 
 #if defined(__x86_64__)
-using fast_exp_detail::kTable;
+using namespace fast_exp_detail;  // kTable and fast_exp's constants
 
 // fast_exp() on two lanes, step for step. The scalar code's integer work on k, in 64-bit lanes:
 // j = k & 63 is the low six bits of `shifted`; (e << 52) keeps e's low 12 bits, which are bits
 // 6..17 of k and of `shifted`, so it is (bits >> 6) << 52 with logical shifts.
 __m128d fast_exp_2(__m128d x) {
   // max(lo, x) and min(hi, x) return x itself when x is NaN, as std::clamp does.
-  x = _mm_min_pd(_mm_set1_pd(708.0), _mm_max_pd(_mm_set1_pd(-708.0), x));
-  const __m128d shifter = _mm_set1_pd(0x1.8p52);
-  const __m128d shifted = _mm_add_pd(_mm_mul_pd(x, _mm_set1_pd(92.332482616893656877)), shifter);
+  x = _mm_min_pd(_mm_set1_pd(kClamp), _mm_max_pd(_mm_set1_pd(-kClamp), x));
+  const __m128d shifter = _mm_set1_pd(kShifter);
+  const __m128d shifted = _mm_add_pd(_mm_mul_pd(x, _mm_set1_pd(kInvLn2x64)), shifter);
   const __m128d kd = _mm_sub_pd(shifted, shifter);
   const __m128i bits = _mm_castpd_si128(shifted);
-  const __m128d r = _mm_sub_pd(_mm_sub_pd(x, _mm_mul_pd(kd, _mm_set1_pd(0x1.62e42fefp-7))),
-                               _mm_mul_pd(kd, _mm_set1_pd(0x1.473de6af278edp-40)));
+  const __m128d r = _mm_sub_pd(_mm_sub_pd(x, _mm_mul_pd(kd, _mm_set1_pd(kLn2HiBy64))),
+                               _mm_mul_pd(kd, _mm_set1_pd(kLn2LoBy64)));
   __m128d q = _mm_add_pd(_mm_set1_pd(1.0 / 24.0), _mm_mul_pd(r, _mm_set1_pd(1.0 / 120.0)));
   q = _mm_add_pd(_mm_set1_pd(1.0 / 6.0), _mm_mul_pd(r, q));
   q = _mm_add_pd(_mm_set1_pd(0.5), _mm_mul_pd(r, q));
@@ -45,13 +45,13 @@ __m128d fast_exp_2(__m128d x) {
 // differs: no fused multiply-add (not enabled here, and -ffp-contract=off), the same IEEE
 // operations in the same order, so the same bits.
 __attribute__((target("avx2"))) __m256d fast_exp_4(__m256d x) {
-  x = _mm256_min_pd(_mm256_set1_pd(708.0), _mm256_max_pd(_mm256_set1_pd(-708.0), x));
-  const __m256d shifter = _mm256_set1_pd(0x1.8p52);
-  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(92.332482616893656877)), shifter);
+  x = _mm256_min_pd(_mm256_set1_pd(kClamp), _mm256_max_pd(_mm256_set1_pd(-kClamp), x));
+  const __m256d shifter = _mm256_set1_pd(kShifter);
+  const __m256d shifted = _mm256_add_pd(_mm256_mul_pd(x, _mm256_set1_pd(kInvLn2x64)), shifter);
   const __m256d kd = _mm256_sub_pd(shifted, shifter);
   const __m256i bits = _mm256_castpd_si256(shifted);
-  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(kd, _mm256_set1_pd(0x1.62e42fefp-7))),
-                                  _mm256_mul_pd(kd, _mm256_set1_pd(0x1.473de6af278edp-40)));
+  const __m256d r = _mm256_sub_pd(_mm256_sub_pd(x, _mm256_mul_pd(kd, _mm256_set1_pd(kLn2HiBy64))),
+                                  _mm256_mul_pd(kd, _mm256_set1_pd(kLn2LoBy64)));
   __m256d q = _mm256_add_pd(_mm256_set1_pd(1.0 / 24.0), _mm256_mul_pd(r, _mm256_set1_pd(1.0 / 120.0)));
   q = _mm256_add_pd(_mm256_set1_pd(1.0 / 6.0), _mm256_mul_pd(r, q));
   q = _mm256_add_pd(_mm256_set1_pd(0.5), _mm256_mul_pd(r, q));

@@ -46,16 +46,20 @@ inline constexpr std::array<double, 64> kTable = {
     0x1.fa7c1819e90d8p+0
 };
 
+// fast_exp's constants; rl::sigmoid_f64's vector paths use the same ones.
+inline constexpr double kClamp = 708.0;                   // |x| beyond: e^x leaves the normal range
+inline constexpr double kInvLn2x64 = 92.332482616893656877;  // 64 / ln 2
+// ln2 / 64 in two parts: the high part has 33 significant bits, so k * kLn2Hi is exact for
+// every |k| < 2^20 (|x| <= 708 gives |k| <= 65,400).
+inline constexpr double kLn2HiBy64 = 0x1.62e42fefp-7;
+inline constexpr double kLn2LoBy64 = 0x1.473de6af278edp-40;
+inline constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer in the low bits
+
 }  // namespace fast_exp_detail
 
 inline double fast_exp(double x) {
-  constexpr double kInvLn2x64 = 92.332482616893656877;  // 64 / ln 2
-  // ln2 / 64 in two parts: the high part has 33 significant bits, so k * kLn2Hi is exact for
-  // every |k| < 2^20 (|x| <= 708 gives |k| <= 65,400).
-  constexpr double kLn2HiBy64 = 0x1.62e42fefp-7;
-  constexpr double kLn2LoBy64 = 0x1.473de6af278edp-40;
-  constexpr double kShifter = 0x1.8p52;  // adding it rounds to an integer in the low bits
-  x = std::clamp(x, -708.0, 708.0);
+  using namespace fast_exp_detail;  // the constants, shared with the vector paths
+  x = std::clamp(x, -kClamp, kClamp);
   const double shifted = x * kInvLn2x64 + kShifter;
   const double kd = shifted - kShifter;  // round(x * 64 / ln2)
   // The integer sits in the low mantissa bits of `shifted`, as two's complement for k < 0.
