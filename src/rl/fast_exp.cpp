@@ -1,5 +1,7 @@
 #include "rl/fast_exp.hpp"
 
+#include "common/cpu.hpp"
+
 #if defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -96,13 +98,9 @@ __attribute__((target("avx2"))) void sigmoid_f64_avx2(double* p, std::ptrdiff_t 
   sigmoid_f64_scalar(p, i, n, c);
 }
 
-bool has_avx2() {
-  static const bool yes = __builtin_cpu_supports("avx2") != 0;
-  return yes;
-}
-#else
-bool has_avx2() { return false; }
 #endif
+
+bool has_avx2() { return cpu_has_avx2(); }
 
 }  // namespace fast_exp_detail
 

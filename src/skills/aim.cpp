@@ -4,7 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "common/cpu.hpp"
 #include "sim/step.hpp"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace sslrl::skills {
 
@@ -50,22 +55,135 @@ double keeper_margin(const sim::Model& model, Vec2 ball, double kick_speed, Vec2
   return std::max(cross.y - (hi + body), (lo - body) - cross.y);
 }
 
+namespace aim_detail {
+
+namespace {
+
+#if defined(__x86_64__)
+// Four lanes of doubles and their comparison masks (GCC's vector extensions: the operators
+// work lane by lane with the scalar operator's IEEE semantics; `m ? a : b` picks per lane).
+using V4 = double __attribute__((vector_size(32)));
+using M4 = long long __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) inline V4 splat(double x) { return V4{x, x, x, x}; }
+
+__attribute__((target("avx2"))) inline V4 sqrt4(V4 x) { return _mm256_sqrt_pd(x); }
+
+// sim::time_to_cover's branches as lane masks, a > 0 (the caller takes a <= 0 apart).
+__attribute__((target("avx2"))) inline V4 time_to_cover4(V4 v, double a, V4 d) {
+  const V4 disc = v * v - splat(2.0 * a) * d;
+  const V4 t = (v - sqrt4(disc)) / splat(a);
+  const M4 stops = disc < splat(0.0);
+  const M4 there = d <= splat(0.0);
+  return there ? splat(0.0) : stops ? splat(std::numeric_limits<double>::infinity()) : t;
+}
+
+// reach(v, time, accel, max_speed, sign) for four times, accel > 0.
+__attribute__((target("avx2"))) inline V4 reach4(double v, V4 time, double accel, double max_speed, int sign) {
+  const double s = sign >= 0 ? 1.0 : -1.0;
+  const double v0 = s * v;
+  const double top = std::max(max_speed, v0);
+  const double t1 = (top - v0) / accel;
+  const V4 speeding = splat(s) * (splat(v0) * time + splat(0.5 * accel) * time * time);
+  const V4 cruising = splat(s) * (splat(v0 * t1 + 0.5 * accel * t1 * t1) + splat(top) * (time - splat(t1)));
+  return time <= splat(0.0) ? splat(0.0) : time <= splat(t1) ? speeding : cruising;
+}
+
+// keeper_margin() for the aims (target_x, ys[i]), four at a time: its expressions and
+// branches lane by lane, in the same order. Returns how many it did (a multiple of four).
+__attribute__((target("avx2"))) int keeper_margins_avx2(const sim::Model& model, Vec2 ball, double kick_speed,
+                                                        double target_x, const double* ys, int n,
+                                                        const perception::RobotBelief& keeper,
+                                                        double reaction_time, double* out) {
+  const double lx = target_x - ball.x;
+  const double f = std::clamp((keeper.pos.x - ball.x) / lx, 0.0, 1.0);
+  const sim::BallParams& bp = model.ball;
+  const double roll_speed = bp.slide_to_roll_ratio * kick_speed;
+  const double a = model.robot.max_acceleration;
+  const double vmax = model.robot.max_speed;
+  const double body = model.robot.radius + model.ball.radius;
+  const V4 inf = splat(std::numeric_limits<double>::infinity());
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const V4 ly = V4{ys[i], ys[i + 1], ys[i + 2], ys[i + 3]} - splat(ball.y);
+    const V4 cross_y = splat(ball.y) + ly * splat(f);
+    const V4 len = sqrt4(splat(lx * lx) + ly * ly);
+    // kicked(): the ball's velocity along the line, then ball_time_to_distance() over len f.
+    const V4 vx = splat(lx) / len * splat(kick_speed);
+    const V4 vy = ly / len * splat(kick_speed);
+    const V4 left = len * splat(f);
+    const V4 speed = sqrt4(vx * vx + vy * vy);
+    const V4 roll = splat(roll_speed) < speed ? splat(roll_speed) : speed;
+    // The sliding phase first, if any (rolling_deceleration > 0: see keeper_margins()).
+    const double rd = bp.rolling_deceleration;
+    V4 t = splat(0.0) + time_to_cover4(roll, rd, left);
+    if (bp.sliding_deceleration > 0.0) {
+      const double sd = bp.sliding_deceleration;
+      const V4 d_slide = (speed * speed - roll * roll) / splat(2.0 * sd);
+      const V4 sliding_only = time_to_cover4(speed, sd, left);
+      const V4 then_rolling = (speed - roll) / splat(sd) + time_to_cover4(roll, rd, left - d_slide);
+      t = speed > roll ? (left <= d_slide ? sliding_only : then_rolling) : t;
+    }
+    const M4 finite = (t - t) == splat(0.0);
+    const V4 rt = splat(reaction_time);
+    const V4 drift = splat(keeper.pos.y) + splat(keeper.vel.y) * (rt < t ? rt : t);
+    const V4 late = t - rt;
+    const V4 moving = splat(0.0) < late ? late : splat(0.0);
+    const V4 hi = drift + reach4(keeper.vel.y, moving, a, vmax, +1);
+    const V4 lo = drift + reach4(keeper.vel.y, moving, a, vmax, -1);
+    const V4 above = cross_y - (hi + splat(body));
+    const V4 below = (lo - splat(body)) - cross_y;
+    const V4 m = finite ? (above < below ? below : above) : inf;
+    for (int k = 0; k < 4; ++k) out[i + k] = m[k];
+  }
+  return i;
+}
+#endif
+
+}  // namespace
+
+void keeper_margins(const sim::Model& model, Vec2 ball, double kick_speed, double target_x, const double* ys, int n,
+                    const perception::RobotBelief& keeper, double reaction_time, double* out) {
+  int done = 0;
+#if defined(__x86_64__)
+  // The vector path covers what keeper_margin() works out in full (the keeper ahead of the ball
+  // on the line) with a positive rolling deceleration and acceleration limit; other cases take
+  // the scalar code.
+  const bool plain = target_x - ball.x > 1e-6 && keeper.pos.x > ball.x && model.ball.rolling_deceleration > 0.0 &&
+                     model.robot.max_acceleration > 0.0;
+  if (plain && cpu_has_avx2()) {
+    done = keeper_margins_avx2(model, ball, kick_speed, target_x, ys, n, keeper, reaction_time, out);
+  }
+#endif
+  for (int i = done; i < n; ++i) {
+    out[i] = keeper_margin(model, ball, kick_speed, {target_x, ys[i]}, keeper, reaction_time);
+  }
+}
+
+}  // namespace aim_detail
+
 Vec2 best_gap_target(const sim::Model& model, Vec2 ball, double kick_speed,
                      const perception::RobotBelief* keeper, const AimParams& p) {
   const double goal_x = 0.5 * model.field.length;
   const double half = std::max(0.0, 0.5 * model.field.goal_width - p.post_margin);
   if (!keeper || p.candidates < 2) return {goal_x, 0.0};
+  // Every candidate's margin at once (four at a time where the CPU can), then the first best.
+  constexpr int kBatch = 64;
+  double ys[kBatch];
+  double margins[kBatch];
   Vec2 best{goal_x, 0.0};
   double best_score = -std::numeric_limits<double>::infinity();
-  for (int i = 0; i < p.candidates; ++i) {
-    const double y = -half + 2.0 * half * i / (p.candidates - 1);
-    const Vec2 target{goal_x, y};
-    const double m = keeper_margin(model, ball, kick_speed, target, *keeper, p.reaction_time);
-    // Safe aims score alike; between them the more central (more room for error) wins.
-    const double score = std::min(m, p.enough_margin) - 1e-3 * std::abs(y);
-    if (score > best_score) {
-      best_score = score;
-      best = target;
+  for (int from = 0; from < p.candidates; from += kBatch) {
+    const int n = std::min(kBatch, p.candidates - from);
+    for (int k = 0; k < n; ++k) ys[k] = -half + 2.0 * half * (from + k) / (p.candidates - 1);
+    aim_detail::keeper_margins(model, ball, kick_speed, goal_x, ys, n, *keeper, p.reaction_time, margins);
+    for (int k = 0; k < n; ++k) {
+      // Safe aims score alike; between them the more central (more room for error) wins.
+      const double score = std::min(margins[k], p.enough_margin) - 1e-3 * std::abs(ys[k]);
+      if (score > best_score) {
+        best_score = score;
+        best = {goal_x, ys[k]};
+      }
     }
   }
   return best;

@@ -36,6 +36,14 @@ sim::Vec2 best_gap_target(const sim::Model& model, sim::Vec2 ball, double kick_s
 double keeper_margin(const sim::Model& model, sim::Vec2 ball, double kick_speed, sim::Vec2 target,
                      const perception::RobotBelief& keeper, double reaction_time);
 
+namespace aim_detail {
+// keeper_margin() for the aims (target_x, ys[i]), i < n, into out[i], with its bits: four at a
+// time with AVX2 where the CPU has it (the same IEEE operations lane by lane), the rest one by
+// one. best_gap_target() scores its candidates with it.
+void keeper_margins(const sim::Model& model, sim::Vec2 ball, double kick_speed, double target_x, const double* ys,
+                    int n, const perception::RobotBelief& keeper, double reaction_time, double* out);
+}  // namespace aim_detail
+
 // The kick speed at which a ball kicked over `distance` arrives at `arrival_speed`, under the
 // model's ball friction (a kicked ball slides, then rolls); `max_speed` if even that is too
 // slow.

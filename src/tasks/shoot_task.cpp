@@ -429,8 +429,10 @@ int ShootTask::play_out(const sim::Model& m, sim::State& w, std::int32_t& goal_s
   const int max_steps = static_cast<int>(config_.shot_timeout / m.timing.dt);
   bool keeper_touched = false;
   const int failed = [&] {
+    // The agent stands still, kicker off; `others` sets the same robots' commands every step
+    // (built once: 32 robots' commands are 1.3 KB to clear).
+    sim::Commands commands;
     for (int i = 0; i < max_steps; ++i) {
-      sim::Commands commands;  // the agent stands still, kicker off
       others(commands, i);
       const Vec2 before = w.ball.pos;
       const double speed_before = sim::norm(w.ball.vel);
@@ -474,8 +476,8 @@ int ShootTask::run_decision(const sim::Model& m, sim::State& w, std::int32_t& go
                             OthersFn&& others, AfterFn&& after, bool held) const {
   int outcome = kNone;
   const bool skip_free = held && m.free_motion == sim::FreeMotion::closed_form;
+  sim::Commands commands;  // the agent's and the others' are set every step; the rest stay idle
   for (int k = 0; k < steps && outcome == kNone; ++k) {
-    sim::Commands commands;
     commands.robot[kAgent] = agent(k);
     others(commands, -1);
     if (skip_free) {

@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
 #include <optional>
 
 #include "eyes.hpp"
@@ -134,6 +140,91 @@ TEST(Aim, BestGapIsAwayFromTheKeeperAndTheCentreWithoutOne) {
   k.pos.y = 0.0;
   k.vel = {0.0, -0.5};
   EXPECT_GT(best_gap_target(m, ball, 6.5, &k).y, 0.1);
+}
+
+TEST(Aim, KeeperMarginsGiveKeeperMarginsBitsForEveryAim) {
+  sim::Model m = sim::make_model(sim::FieldPreset::thesis);
+  const double goal_x = 0.5 * m.field.length;
+  std::mt19937_64 rng(7);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  int finite = 0, infinite = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    // A ball without a sliding phase, and one that never stops rolling (the scalar path).
+    m.ball.sliding_deceleration = trial % 13 == 0 ? 0.0 : 3.43;
+    m.ball.rolling_deceleration = trial % 29 == 0 ? 0.0 : 0.49;
+    const sim::Vec2 ball{uniform(-4.0, goal_x + 0.1), uniform(-2.5, 2.5)};
+    perception::RobotBelief k;
+    k.valid = true;
+    k.pos = {trial % 7 == 0 ? uniform(-4.0, goal_x) : goal_x - uniform(0.0, 0.5), uniform(-0.8, 0.8)};
+    k.vel = {uniform(-1.0, 1.0), uniform(-4.5, 4.5)};  // faster than the robot's top speed too
+    const double kick = trial % 9 == 0 ? 0.0 : uniform(0.2, 8.0);
+    const double reaction = trial % 3 == 0 ? 0.0 : uniform(0.0, 1.5);
+    const int n = 1 + trial % 37;
+    std::vector<double> ys(static_cast<std::size_t>(n)), got(static_cast<std::size_t>(n));
+    for (double& y : ys) y = uniform(-0.6, 0.6);
+    aim_detail::keeper_margins(m, ball, kick, goal_x, ys.data(), n, k, reaction, got.data());
+    for (int i = 0; i < n; ++i) {
+      const double want = keeper_margin(m, ball, kick, {goal_x, ys[static_cast<std::size_t>(i)]}, k, reaction);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got[static_cast<std::size_t>(i)]), std::bit_cast<std::uint64_t>(want))
+          << "trial " << trial << " aim " << i << ": " << got[static_cast<std::size_t>(i)] << " vs " << want;
+      (std::isfinite(want) ? finite : infinite) += 1;
+    }
+  }
+  // Shots the keeper meets and shots that stop short of it or have no keeper in the way.
+  EXPECT_GT(finite, 20000);
+  EXPECT_GT(infinite, 5000);
+}
+
+// best_gap_target as first written: every candidate's margin, the first best score kept.
+sim::Vec2 plain_scan_target(const sim::Model& model, sim::Vec2 ball, double kick_speed,
+                            const perception::RobotBelief& keeper, const AimParams& p) {
+  const double goal_x = 0.5 * model.field.length;
+  const double half = std::max(0.0, 0.5 * model.field.goal_width - p.post_margin);
+  sim::Vec2 best{goal_x, 0.0};
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < p.candidates; ++i) {
+    const double y = -half + 2.0 * half * i / (p.candidates - 1);
+    const double m = keeper_margin(model, ball, kick_speed, {goal_x, y}, keeper, p.reaction_time);
+    const double score = std::min(m, p.enough_margin) - 1e-3 * std::abs(y);
+    if (score > best_score) {
+      best_score = score;
+      best = {goal_x, y};
+    }
+  }
+  return best;
+}
+
+TEST(Aim, BestGapGivesThePlainScansAimBitForBit) {
+  const sim::Model m = sim::make_model(sim::FieldPreset::thesis);
+  const double goal_x = 0.5 * m.field.length;
+  std::mt19937_64 rng(13);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  int safe = 0, unsafe = 0, symmetric = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    AimParams p;
+    p.candidates = 2 + trial % 40;
+    p.post_margin = trial % 3 == 0 ? 0.02 : 0.04;
+    p.enough_margin = std::array{0.1, 0.0, 0.3, 1e-3}[static_cast<std::size_t>(trial / 7 % 4)];
+    p.reaction_time = trial % 5 == 0 ? 0.1 : 0.0;
+    const sim::Vec2 ball{uniform(-3.0, goal_x), trial % 11 == 0 ? 0.0 : uniform(-2.0, 2.0)};
+    perception::RobotBelief k;
+    k.valid = true;
+    k.pos = {goal_x - uniform(0.0, trial % 4 == 0 ? 6.0 : 0.6), trial % 11 == 0 ? 0.0 : uniform(-0.7, 0.7)};
+    k.vel = trial % 11 == 0 ? sim::Vec2{} : sim::Vec2{uniform(-1.0, 1.0), uniform(-2.5, 2.5)};
+    const double kick = trial % 17 == 0 ? 0.0 : uniform(0.5, 8.0);
+    const sim::Vec2 want = plain_scan_target(m, ball, kick, k, p);
+    const sim::Vec2 got = best_gap_target(m, ball, kick, &k, p);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(got.x), std::bit_cast<std::uint64_t>(want.x)) << "trial " << trial;
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(got.y), std::bit_cast<std::uint64_t>(want.y)) << "trial " << trial;
+    const double margin = keeper_margin(m, ball, kick, want, k, p.reaction_time);
+    (margin >= p.enough_margin ? safe : unsafe) += 1;
+    if (ball.y == 0.0 && k.pos.y == 0.0 && k.vel.y == 0.0) symmetric += 1;
+  }
+  // Both kinds of situation, and mirror-image ones (equal scores on both sides, where the
+  // first candidate must win), were tried.
+  EXPECT_GT(safe, 2000);
+  EXPECT_GT(unsafe, 2000);
+  EXPECT_GT(symmetric, 1000);
 }
 
 TEST(Aim, PassSpeedBringsTheBallToTheReceiverAtTheAskedSpeed) {
