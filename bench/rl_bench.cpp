@@ -91,8 +91,8 @@ void BM_Sigmoid_Exp1Hidden(benchmark::State& state) {
   const RowMatrix h = random_rows(1, kN, 6) * 4.0;
   std::vector<double> p(h.data(), h.data() + kN);
   const auto lanes = state.range(0);
-  if (lanes == 4 && !detail::has_avx2()) {
-    state.SkipWithError("this CPU has no AVX2");
+  if ((lanes == 4 && !sslrl::cpu_has_avx2()) || (lanes == 8 && sslrl::cpu_vector_isa() < sslrl::VectorIsa::avx512)) {
+    state.SkipWithError(lanes == 4 ? "this CPU has no AVX2" : "this CPU has no AVX-512F");
     return;
   }
   for (auto _ : state) {
@@ -101,6 +101,8 @@ void BM_Sigmoid_Exp1Hidden(benchmark::State& state) {
       detail::sigmoid_f64_sse2(p.data(), kN, 1.0);
     } else if (lanes == 4) {
       detail::sigmoid_f64_avx2(p.data(), kN, 1.0);
+    } else if (lanes == 8) {
+      detail::sigmoid_f64_avx512(p.data(), kN, 1.0);
     } else {
       for (double& v : p) v = sslrl::rl::fast_exp(-1.0 * v);
       for (double& v : p) v = 1.0 / (1.0 + v);
@@ -111,7 +113,7 @@ void BM_Sigmoid_Exp1Hidden(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kN);
   state.counters["values"] = rate(state.iterations() * kN);
 }
-BENCHMARK(BM_Sigmoid_Exp1Hidden)->ArgName("lanes")->Arg(0)->Arg(2)->Arg(4);
+BENCHMARK(BM_Sigmoid_Exp1Hidden)->ArgName("lanes")->Arg(0)->Arg(2)->Arg(4)->Arg(8);
 
 // Experiment 1's training as `sslrl train` does it: an epoch of mini-batches of 256 over 4096
 // samples with the 12-40-1 sigmoid network, the gradients spread over range(0) threads
@@ -141,6 +143,33 @@ BENCHMARK(BM_Backprop_Exp1MinibatchEpoch)
     ->Args({1, 1})
     ->Args({2, 0})
     ->Args({2, 1})
+    ->UseRealTime();
+
+// The float64 epoch above with rl's kernels (the sigmoid, rl/products.hpp) capped at
+// range(1): 0 Eigen's products and the SSE2 sigmoid, 1 AVX2, 2 AVX-512 (the same bits in each).
+void BM_Backprop_Exp1VectorIsa(benchmark::State& state) {
+  const auto isa = static_cast<sslrl::VectorIsa>(state.range(1));
+  if (isa > sslrl::cpu_vector_isa()) {
+    state.SkipWithError("this CPU cannot run that vector path");
+    return;
+  }
+  const MlpShape shape{.inputs = 12, .hidden = {40}, .outputs = 1, .output = sslrl::rl::OutputActivation::kSigmoid};
+  Mlp m(shape, 1);
+  const RowMatrix x = random_rows(4096, 12, 3), t = random_rows(4096, 1, 4);
+  sslrl::rl::ThreadPool pool(static_cast<int>(state.range(0)));
+  sslrl::rl::Backprop bp(shape);
+  bp.set_thread_pool(&pool);
+  sslrl::rl::Rng rng(5);
+  const sslrl::rl::BackpropConfig config{.mode = sslrl::rl::BackpropMode::kBatch, .minibatch = 256, .epochs = 1};
+  const sslrl::VectorIsa before = sslrl::rl::fast_exp_detail::limit_vector_isa(isa);
+  for (auto _ : state) benchmark::DoNotOptimize(bp.train(m, x, t, sslrl::rl::no_mask(), config, 1e-3, rng));
+  sslrl::rl::fast_exp_detail::limit_vector_isa(before);
+  state.SetItemsProcessed(state.iterations() * 4096);
+  state.counters["samples"] = rate(state.iterations() * 4096);
+}
+BENCHMARK(BM_Backprop_Exp1VectorIsa)
+    ->ArgNames({"threads", "isa"})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->UseRealTime();
 
 // The same epoch for Q-learning's network, 12-40-125 (one output per action of the shoot

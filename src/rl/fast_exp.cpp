@@ -1,5 +1,8 @@
 #include "rl/fast_exp.hpp"
 
+#include <algorithm>
+#include <atomic>
+
 #include "common/cpu.hpp"
 
 #if defined(__x86_64__)
@@ -65,6 +68,33 @@ __attribute__((target("avx2"))) __m256d fast_exp_4(__m256d x) {
   const __m256d scaled = _mm256_castsi256_pd(_mm256_add_epi64(_mm256_castpd_si256(t), exponent));
   return _mm256_add_pd(scaled, _mm256_mul_pd(scaled, poly));
 }
+
+// GCC 12 takes the undefined pass-through operand inside its AVX-512 intrinsics for an
+// uninitialised read (a false -Wmaybe-uninitialized).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// And eight lanes with AVX-512F: the same operations again.
+__attribute__((target("avx512f"))) __m512d fast_exp_8(__m512d x) {
+  x = _mm512_min_pd(_mm512_set1_pd(kClamp), _mm512_max_pd(_mm512_set1_pd(-kClamp), x));
+  const __m512d shifter = _mm512_set1_pd(kShifter);
+  const __m512d shifted = _mm512_add_pd(_mm512_mul_pd(x, _mm512_set1_pd(kInvLn2x64)), shifter);
+  const __m512d kd = _mm512_sub_pd(shifted, shifter);
+  const __m512i bits = _mm512_castpd_si512(shifted);
+  const __m512d r = _mm512_sub_pd(_mm512_sub_pd(x, _mm512_mul_pd(kd, _mm512_set1_pd(kLn2HiBy64))),
+                                  _mm512_mul_pd(kd, _mm512_set1_pd(kLn2LoBy64)));
+  __m512d q = _mm512_add_pd(_mm512_set1_pd(1.0 / 24.0), _mm512_mul_pd(r, _mm512_set1_pd(1.0 / 120.0)));
+  q = _mm512_add_pd(_mm512_set1_pd(1.0 / 6.0), _mm512_mul_pd(r, q));
+  q = _mm512_add_pd(_mm512_set1_pd(0.5), _mm512_mul_pd(r, q));
+  q = _mm512_add_pd(_mm512_set1_pd(1.0), _mm512_mul_pd(r, q));
+  const __m512d poly = _mm512_mul_pd(r, q);
+  const __m512i j = _mm512_and_si512(bits, _mm512_set1_epi64(63));
+  const __m512d t = _mm512_i64gather_pd(j, kTable.data(), 8);
+  const __m512i exponent = _mm512_slli_epi64(_mm512_srli_epi64(bits, 6), 52);
+  const __m512d scaled = _mm512_castsi512_pd(_mm512_add_epi64(_mm512_castpd_si512(t), exponent));
+  return _mm512_add_pd(scaled, _mm512_mul_pd(scaled, poly));
+}
 #endif
 
 void sigmoid_f64_scalar(double* p, std::ptrdiff_t from, std::ptrdiff_t n, double c) {
@@ -98,18 +128,40 @@ __attribute__((target("avx2"))) void sigmoid_f64_avx2(double* p, std::ptrdiff_t 
   sigmoid_f64_scalar(p, i, n, c);
 }
 
+// The last n % 8 values through masked lanes (the others are left alone).
+__attribute__((target("avx512f"))) void sigmoid_f64_avx512(double* p, std::ptrdiff_t n, double c) {
+  const __m512d minus_c = _mm512_set1_pd(-c);
+  const __m512d one = _mm512_set1_pd(1.0);
+  for (std::ptrdiff_t i = 0; i < n; i += 8) {
+    const std::ptrdiff_t left = n - i;
+    const auto lanes = static_cast<__mmask8>(left >= 8 ? 0xFFu : (1u << left) - 1u);
+    const __m512d e = fast_exp_8(_mm512_mul_pd(minus_c, _mm512_maskz_loadu_pd(lanes, p + i)));
+    _mm512_mask_storeu_pd(p + i, lanes, _mm512_div_pd(one, _mm512_add_pd(one, e)));
+  }
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #endif
 
-bool has_avx2() { return cpu_has_avx2(); }
+namespace {
+std::atomic<VectorIsa> isa_cap{VectorIsa::avx512};
+}  // namespace
+
+VectorIsa vector_isa() { return std::min(cpu_vector_isa(), isa_cap.load(std::memory_order_relaxed)); }
+
+VectorIsa limit_vector_isa(VectorIsa isa) { return isa_cap.exchange(isa); }
+
+bool has_avx2() { return vector_isa() >= VectorIsa::avx2; }
 
 }  // namespace fast_exp_detail
 
 void sigmoid_f64(double* p, std::ptrdiff_t n, double c) {
 #if defined(__x86_64__)
-  if (fast_exp_detail::has_avx2()) {
-    fast_exp_detail::sigmoid_f64_avx2(p, n, c);
-  } else {
-    fast_exp_detail::sigmoid_f64_sse2(p, n, c);
+  switch (fast_exp_detail::vector_isa()) {
+    case VectorIsa::avx512: fast_exp_detail::sigmoid_f64_avx512(p, n, c); break;
+    case VectorIsa::avx2: fast_exp_detail::sigmoid_f64_avx2(p, n, c); break;
+    case VectorIsa::baseline: fast_exp_detail::sigmoid_f64_sse2(p, n, c); break;
   }
 #else
   sigmoid_f64_scalar(p, 0, n, c);

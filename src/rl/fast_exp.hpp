@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "common/cpu.hpp"
+
 namespace sslrl::rl {
 
 namespace fast_exp_detail {
@@ -115,18 +117,28 @@ void sigmoid_f32(float* p, std::ptrdiff_t n, float c);
 
 // p[i] = 1 / (1 + fast_exp(-c p[i])) for i < n: the float64 sigmoid of Mlp::propagate and the
 // back-propagation, with the same bits as that scalar expression for every input that is not
-// NaN (a NaN stays a NaN). On x86-64 four doubles at a time with AVX2 where the CPU has it,
-// else two in SSE2: in both the same IEEE operations in the same order, lane by lane (no fused
-// multiply-add), so every machine gets the same bits; only the speed differs.
+// NaN (a NaN stays a NaN). On x86-64 eight doubles at a time with AVX-512, four with AVX2 or
+// two in SSE2, the widest that vector_isa() allows: in each the same IEEE operations in the
+// same order, lane by lane (no fused multiply-add), so every machine gets the same bits; only
+// the speed differs.
 void sigmoid_f64(double* p, std::ptrdiff_t n, double c);
 
 namespace fast_exp_detail {
-// sigmoid_f64's two vector paths, for tests and benchmarks to run each; call the AVX2 one only
-// where has_avx2().
+// sigmoid_f64's vector paths, for tests and benchmarks to run each; call the AVX2 one only
+// where the CPU has AVX2, the AVX-512 one only where it has AVX-512F (common/cpu.hpp).
 #if defined(__x86_64__)
 void sigmoid_f64_sse2(double* p, std::ptrdiff_t n, double c);
 void sigmoid_f64_avx2(double* p, std::ptrdiff_t n, double c);
+void sigmoid_f64_avx512(double* p, std::ptrdiff_t n, double c);
 #endif
+
+// The widest vector path rl's kernels (this sigmoid and rl/products.hpp) take: the CPU's, or
+// less where limit_vector_isa() asked for less.
+VectorIsa vector_isa();
+// Caps vector_isa() at `isa` and returns the cap before, so that tests and benchmarks can run
+// each path in one process. Not to be called while other threads compute.
+VectorIsa limit_vector_isa(VectorIsa isa);
+// vector_isa() >= VectorIsa::avx2.
 bool has_avx2();
 }  // namespace fast_exp_detail
 

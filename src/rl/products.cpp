@@ -86,6 +86,90 @@ __attribute__((target("avx2"))) void kernel_avx2(const double* A, Eigen::Index l
     }
   }
 }
+
+// GCC 12 takes the undefined pass-through operand inside its AVX-512 intrinsics for an
+// uninitialised read (a false -Wmaybe-uninitialized).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// The same sums eight rows at a time with AVX-512F: 16 x 4 blocks, then 8-row blocks, the last
+// rows through masked lanes (their loads read zeros in the lanes past n, which are not stored).
+__attribute__((target("avx512f"))) void kernel_avx512(const double* A, Eigen::Index lda, const double* B,
+                                                     Eigen::Index bj, Eigen::Index bk, double* C,
+                                                     Eigen::Index ldc, Eigen::Index n, Eigen::Index m,
+                                                     Eigen::Index k) {
+  Eigen::Index i = 0;
+  for (; i + 16 <= n; i += 16) {
+    Eigen::Index j = 0;
+    for (; j + 4 <= m; j += 4) {
+      __m512d c[2][4];
+      for (auto& row : c) {
+        for (__m512d& v : row) v = _mm512_setzero_pd();
+      }
+      for (Eigen::Index p = 0; p < k; ++p) {
+        const __m512d a0 = _mm512_loadu_pd(A + i + p * lda);
+        const __m512d a1 = _mm512_loadu_pd(A + i + 8 + p * lda);
+        for (int q = 0; q < 4; ++q) {
+          const __m512d b = _mm512_set1_pd(B[(j + q) * bj + p * bk]);
+          c[0][q] = _mm512_add_pd(c[0][q], _mm512_mul_pd(a0, b));
+          c[1][q] = _mm512_add_pd(c[1][q], _mm512_mul_pd(a1, b));
+        }
+      }
+      for (int q = 0; q < 4; ++q) {
+        _mm512_storeu_pd(C + i + (j + q) * ldc, c[0][q]);
+        _mm512_storeu_pd(C + i + 8 + (j + q) * ldc, c[1][q]);
+      }
+    }
+    for (; j < m; ++j) {
+      __m512d c0 = _mm512_setzero_pd(), c1 = _mm512_setzero_pd();
+      for (Eigen::Index p = 0; p < k; ++p) {
+        const __m512d b = _mm512_set1_pd(B[j * bj + p * bk]);
+        c0 = _mm512_add_pd(c0, _mm512_mul_pd(_mm512_loadu_pd(A + i + p * lda), b));
+        c1 = _mm512_add_pd(c1, _mm512_mul_pd(_mm512_loadu_pd(A + i + 8 + p * lda), b));
+      }
+      _mm512_storeu_pd(C + i + j * ldc, c0);
+      _mm512_storeu_pd(C + i + 8 + j * ldc, c1);
+    }
+  }
+  for (; i < n; i += 8) {
+    const Eigen::Index left = n - i;
+    const auto lanes = static_cast<__mmask8>(left >= 8 ? 0xFFu : (1u << left) - 1u);
+    Eigen::Index j = 0;
+    for (; j + 4 <= m; j += 4) {
+      __m512d c[4];
+      for (__m512d& v : c) v = _mm512_setzero_pd();
+      for (Eigen::Index p = 0; p < k; ++p) {
+        const __m512d a = _mm512_maskz_loadu_pd(lanes, A + i + p * lda);
+        for (int q = 0; q < 4; ++q) {
+          c[q] = _mm512_add_pd(c[q], _mm512_mul_pd(a, _mm512_set1_pd(B[(j + q) * bj + p * bk])));
+        }
+      }
+      for (int q = 0; q < 4; ++q) _mm512_mask_storeu_pd(C + i + (j + q) * ldc, lanes, c[q]);
+    }
+    for (; j < m; ++j) {
+      __m512d c0 = _mm512_setzero_pd();
+      for (Eigen::Index p = 0; p < k; ++p) {
+        c0 = _mm512_add_pd(c0, _mm512_mul_pd(_mm512_maskz_loadu_pd(lanes, A + i + p * lda),
+                                             _mm512_set1_pd(B[j * bj + p * bk])));
+      }
+      _mm512_mask_storeu_pd(C + i + j * ldc, lanes, c0);
+    }
+  }
+}
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
+// The widest kernel vector_isa() allows.
+void kernel(const double* A, Eigen::Index lda, const double* B, Eigen::Index bj, Eigen::Index bk, double* C,
+            Eigen::Index ldc, Eigen::Index n, Eigen::Index m, Eigen::Index k) {
+  if (fast_exp_detail::vector_isa() == VectorIsa::avx512) {
+    kernel_avx512(A, lda, B, bj, bk, C, ldc, n, m, k);
+  } else {
+    kernel_avx2(A, lda, B, bj, bk, C, ldc, n, m, k);
+  }
+}
 #endif
 
 bool use_kernel(Eigen::Index n, Eigen::Index m, Eigen::Index k) {
@@ -108,7 +192,7 @@ void product_abt(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Matr
 #if defined(__x86_64__)
   dst.resize(n, m);
   // A(i, p) = a(i, p); B(j, p) = b(j, p).
-  kernel_avx2(a.data(), n, b.data(), 1, m, dst.data(), n, n, m, k);
+  kernel(a.data(), n, b.data(), 1, m, dst.data(), n, n, m, k);
 #endif
 }
 
@@ -121,7 +205,7 @@ void product_ab(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Matri
 #if defined(__x86_64__)
   dst.resize(n, m);
   // A(i, p) = a(i, p); B(j, p) = b(p, j).
-  kernel_avx2(a.data(), n, b.data(), k, 1, dst.data(), n, n, m, k);
+  kernel(a.data(), n, b.data(), k, 1, dst.data(), n, n, m, k);
 #endif
 }
 
@@ -140,7 +224,7 @@ void product_atb(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, Eigen::Matr
     for (Eigen::Index p = 0; p < k; ++p) scratch[static_cast<std::size_t>(i + p * n)] = col[p];
   }
   dst.resize(n, m);
-  kernel_avx2(scratch.data(), n, b.data(), k, 1, dst.data(), n, n, m, k);
+  kernel(scratch.data(), n, b.data(), k, 1, dst.data(), n, n, m, k);
 #endif
 }
 

@@ -97,15 +97,17 @@ TEST(FastExpf, VectorisedSigmoidEqualsTheElementwiseExpression) {
 
 // The float64 sigmoid of the network gives the scalar expression's bits for every input that
 // is not NaN: both sides of the clamps, zeros, subnormals, infinities, the table's nodes and
-// random bit patterns; a length of 4k + 3 runs the scalar tail too. A NaN stays a NaN. Each
-// vector path is checked that this machine can run (SSE2 always on x86-64, AVX2 where the CPU
-// has it), besides sigmoid_f64 itself, so the same bits hold whichever one a machine picks.
+// random bit patterns; a length of 8k + 3 runs the scalar tail and the masked lanes too, and
+// every length up to 17 leaves what lies past it alone. A NaN stays a NaN. Each vector path is
+// checked that this machine can run (SSE2 always on x86-64, AVX2 and AVX-512 where the CPU has
+// them), besides sigmoid_f64 itself, so the same bits hold whichever one a machine picks.
 using SigmoidFn = void (*)(double*, std::ptrdiff_t, double);
 std::vector<std::pair<const char*, SigmoidFn>> sigmoid_paths() {
   std::vector<std::pair<const char*, SigmoidFn>> paths = {{"sigmoid_f64", &sigmoid_f64}};
 #if defined(__x86_64__)
   paths.emplace_back("sse2", &fast_exp_detail::sigmoid_f64_sse2);
-  if (fast_exp_detail::has_avx2()) paths.emplace_back("avx2", &fast_exp_detail::sigmoid_f64_avx2);
+  if (cpu_vector_isa() >= VectorIsa::avx2) paths.emplace_back("avx2", &fast_exp_detail::sigmoid_f64_avx2);
+  if (cpu_vector_isa() >= VectorIsa::avx512) paths.emplace_back("avx512", &fast_exp_detail::sigmoid_f64_avx512);
 #endif
   return paths;
 }
@@ -126,8 +128,18 @@ TEST(FastExp, SigmoidF64GivesTheScalarExpressionsBitsForEveryInput) {
     const double x = std::bit_cast<double>(z ^ (z >> 31));
     if (!std::isnan(x)) p.push_back(x);
   }
-  while (p.size() % 4 != 3) p.push_back(0.25);
+  while (p.size() % 8 != 3) p.push_back(0.25);
   for (const auto& [name, sigmoid] : sigmoid_paths()) {
+    for (std::ptrdiff_t n = 0; n <= 17; ++n) {
+      std::vector<double> q(p.begin() + 4000, p.begin() + 4020);
+      sigmoid(q.data(), n, 1.0);
+      for (std::ptrdiff_t i = 0; i < 20; ++i) {
+        const double x = p[static_cast<std::size_t>(4000 + i)];
+        const double expected = i < n ? 1.0 / (1.0 + fast_exp(-x)) : x;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(q[static_cast<std::size_t>(i)]), std::bit_cast<std::uint64_t>(expected))
+            << name << ": length " << n << ", index " << i;
+      }
+    }
     for (const double c : {1.0, 0.37, 2.5}) {
       std::vector<double> q = p;
       sigmoid(q.data(), static_cast<std::ptrdiff_t>(q.size()), c);

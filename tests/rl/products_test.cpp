@@ -40,35 +40,45 @@ const std::vector<Eigen::Index> kRows = {1,  2,  3,  4,  5,  6,  7,  8,  9,  10,
 const std::vector<Eigen::Index> kCols = {1, 2, 3, 4, 5, 7, 8, 12, 13, 40, 41};
 const std::vector<Eigen::Index> kDepths = {1, 2, 3, 4, 5, 6, 7, 8, 9, 12, 16, 19, 20, 40, 63, 64, 65, 128, 129};
 
-// The three products equal Eigen's own expressions bit for bit, whether the AVX2 kernel or
-// Eigen computed them.
+// The three products equal Eigen's own expressions bit for bit, whether a kernel (each this
+// CPU can run: AVX2, AVX-512) or Eigen computed them.
 TEST(Products, GiveTheBitsOfEigensProductForEveryShape) {
-  Rng rng(11);
-  std::vector<double> scratch;
-  int kernel_shapes = 0;
-  for (const Eigen::Index n : kRows) {
-    for (const Eigen::Index m : kCols) {
-      for (const Eigen::Index k : kDepths) {
-        if (n * m * k > 100000) continue;
-        kernel_shapes += products_detail::kernel_shape(n, m, k) ? 1 : 0;
-        const Eigen::MatrixXd a = random_matrix(n, k, rng), b = random_matrix(m, k, rng);
-        Eigen::MatrixXd ours, eigen;
-        product_abt(a, b, ours);
-        eigen.noalias() = a * b.transpose();
-        ASSERT_TRUE(same_bits(ours, eigen)) << "a b^T, n " << n << " m " << m << " k " << k;
-        const Eigen::MatrixXd bn = random_matrix(k, m, rng);
-        product_ab(a, bn, ours);
-        eigen.noalias() = a * bn;
-        ASSERT_TRUE(same_bits(ours, eigen)) << "a b, n " << n << " m " << m << " k " << k;
-        const Eigen::MatrixXd at = random_matrix(k, n, rng), bt = random_matrix(k, m, rng);
-        product_atb(at, bt, ours, scratch);
-        eigen.noalias() = at.transpose() * bt;
-        ASSERT_TRUE(same_bits(ours, eigen)) << "a^T b, n " << n << " m " << m << " k " << k;
+  // The cap is put back however the test ends.
+  const struct Restore {
+    VectorIsa cap = fast_exp_detail::limit_vector_isa(VectorIsa::avx512);
+    ~Restore() { fast_exp_detail::limit_vector_isa(cap); }
+  } restore;
+  for (const VectorIsa isa : {VectorIsa::avx2, VectorIsa::avx512}) {
+    if (isa > cpu_vector_isa()) continue;
+    fast_exp_detail::limit_vector_isa(isa);
+    SCOPED_TRACE(isa == VectorIsa::avx2 ? "AVX2 kernel" : "AVX-512 kernel");
+    Rng rng(11);
+    std::vector<double> scratch;
+    int kernel_shapes = 0;
+    for (const Eigen::Index n : kRows) {
+      for (const Eigen::Index m : kCols) {
+        for (const Eigen::Index k : kDepths) {
+          if (n * m * k > 100000) continue;
+          kernel_shapes += products_detail::kernel_shape(n, m, k) ? 1 : 0;
+          const Eigen::MatrixXd a = random_matrix(n, k, rng), b = random_matrix(m, k, rng);
+          Eigen::MatrixXd ours, eigen;
+          product_abt(a, b, ours);
+          eigen.noalias() = a * b.transpose();
+          ASSERT_TRUE(same_bits(ours, eigen)) << "a b^T, n " << n << " m " << m << " k " << k;
+          const Eigen::MatrixXd bn = random_matrix(k, m, rng);
+          product_ab(a, bn, ours);
+          eigen.noalias() = a * bn;
+          ASSERT_TRUE(same_bits(ours, eigen)) << "a b, n " << n << " m " << m << " k " << k;
+          const Eigen::MatrixXd at = random_matrix(k, n, rng), bt = random_matrix(k, m, rng);
+          product_atb(at, bt, ours, scratch);
+          eigen.noalias() = at.transpose() * bt;
+          ASSERT_TRUE(same_bits(ours, eigen)) << "a^T b, n " << n << " m " << m << " k " << k;
+        }
       }
     }
+    EXPECT_GT(kernel_shapes, 2000);
   }
-  EXPECT_GT(kernel_shapes, 2000);
-  if (!fast_exp_detail::has_avx2()) GTEST_SKIP() << "no AVX2 here: every product was Eigen's";
+  if (!cpu_has_avx2()) GTEST_SKIP() << "no AVX2 here: every product was Eigen's";
 }
 
 // The shapes that carry the work of Experiment 1's training and decisions go to the kernel.
