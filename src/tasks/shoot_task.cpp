@@ -1,6 +1,8 @@
 #include "tasks/shoot_task.hpp"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
@@ -203,8 +205,37 @@ std::string ShootTaskConfig::validate() const {
   return sim::validate(model);
 }
 
+namespace {
+
+std::atomic<std::uint64_t> next_task_id{1};
+
+// The keeper's command as predict() assumes it before a kick is a function of where the keeper
+// and the ball are (ShootTask::other_follows_positions). The |A| clones of a look-ahead start
+// from one plan, and while their control steps are free (sim::step's closed form) their keeper
+// and ball move alike, whatever the agent does: step by step they meet the same positions. So
+// each thread keeps that free path of the last plan it predicted from, keeper and ball
+// positions with the command at each control step, and a clone whose keeper and ball have
+// those very bits at that step takes the command instead of working it out: the same bits.
+struct OtherPath {
+  struct Step {
+    Vec2 keeper;
+    Vec2 ball;
+    sim::RobotCommand command;
+  };
+  std::uint64_t task = 0;  // ShootTask::id_ of the steps; 0: none yet
+  int steps = 0;
+  std::array<Step, 64> at{};
+};
+
+OtherPath& thread_other_path() {
+  thread_local OtherPath path;
+  return path;
+}
+
+}  // namespace
+
 ShootTask::ShootTask(ShootTaskConfig config, bool randomize_worlds)
-    : config_(std::move(config)), randomize_(randomize_worlds && !config_.randomize.empty()) {
+    : config_(std::move(config)), id_(next_task_id++), randomize_(randomize_worlds && !config_.randomize.empty()) {
   // The agent knows the field it plays on; the rest of its model is its own. It plans with
   // the nominal kick (no kick noise: the agent's model is deterministic).
   config_.agent_model.field = config_.model.field;
@@ -729,6 +760,12 @@ sim::RobotCommand ShootTask::predicted_other(const sim::State& w, double since_k
   return cmd;
 }
 
+bool ShootTask::other_follows_positions() const {
+  // With since_kick < 0 the intercepting keeper's kick branch never runs (opponent_reaction >= 0).
+  return has_keeper() && (config_.opponent_model == OpponentModel::ball_goal_line ||
+                          config_.opponent_model == OpponentModel::intercept);
+}
+
 rl::Transition ShootTask::predict(Plan& p, int action) const {
   rl::Transition t;
   if (p.outcome != kNone) {
@@ -740,10 +777,40 @@ rl::Transition ShootTask::predict(Plan& p, int action) const {
   const double phi_before = shaping ? potential_of(p) : 0.0;
   const sim::RobotCommand cmd = command(action, kick_speed_for(p));
   const double dt = agent_model_.timing.dt;
-  auto others = [&](sim::Commands& commands, int since_kick_steps) {
-    if (has_keeper()) {
-      commands.robot[kOther] = predicted_other(p.world, since_kick_steps < 0 ? -1.0 : (since_kick_steps + 1) * dt);
+  // The free path of this plan's keeper and ball (see OtherPath), built by the first clone.
+  OtherPath* path = nullptr;
+  const std::uint64_t first_step = p.world.step;
+  if (other_follows_positions() && agent_model_.free_motion == sim::FreeMotion::closed_form) {
+    path = &thread_other_path();
+    const sim::RobotState& k0 = p.world.robots[kOther];
+    if (path->task != id_ || path->steps == 0 || !same_bits(path->at[0].keeper, k0.pos) ||
+        !same_bits(path->at[0].ball, p.world.ball.pos)) {
+      path->task = id_;
+      path->steps = std::min(config_.decision_steps, static_cast<int>(path->at.size()));
+      sim::State free = p.world;
+      for (int i = 0; i < path->steps; ++i) {
+        sim::RobotState& k = free.robots[kOther];
+        const sim::RobotCommand c = predicted_other(free, -1.0);
+        path->at[static_cast<std::size_t>(i)] = {k.pos, free.ball.pos, c};
+        // As sim::step moves them in a free control step.
+        sim::move_free_robot_closed_form(agent_model_.robot, dt, k, c);
+        if (sim::norm_sq(free.ball.vel) > 0.0) free.ball = sim::ball_free_flight(agent_model_.ball, free.ball, dt);
+      }
     }
+  }
+  auto others = [&](sim::Commands& commands, int since_kick_steps) {
+    if (!has_keeper()) return;
+    if (path && since_kick_steps < 0) {
+      const std::uint64_t i = p.world.step - first_step;
+      if (i < static_cast<std::uint64_t>(path->steps)) {
+        const OtherPath::Step& at = path->at[static_cast<std::size_t>(i)];
+        if (same_bits(at.keeper, p.world.robots[kOther].pos) && same_bits(at.ball, p.world.ball.pos)) {
+          commands.robot[kOther] = at.command;
+          return;
+        }
+      }
+    }
+    commands.robot[kOther] = predicted_other(p.world, since_kick_steps < 0 ? -1.0 : (since_kick_steps + 1) * dt);
   };
   double success = -1.0;  // the shot's probability, at the step the agent kicks
   // With a keeper: how near the predicted shot comes to the keeper's body (the keeper moving as

@@ -436,6 +436,9 @@ class ShootTask {
   void prime_perception(Episode& e) const;
   sim::RobotCommand keeper_command(Episode& e) const;
   sim::RobotCommand predicted_other(const sim::State& w, double since_kick) const;
+  // True if predicted_other(w, -1) depends on nothing but the other robot's and the ball's
+  // positions (the keeper goes to the ball-goal line; an intercepting keeper waits for a kick).
+  bool other_follows_positions() const;
   void update_target(Plan& p) const;
   // potential(p) with the agent heading's unit vector given.
   double potential(const Plan& p, sim::Vec2 head) const;
@@ -449,6 +452,9 @@ class ShootTask {
   sim::ModelParams draw_world(std::uint64_t seed) const;
 
   ShootTaskConfig config_;
+  // Names this task's config among the tasks of the process (copies share it, and so share
+  // what predict() remembers per thread).
+  std::uint64_t id_;
   bool randomize_;
   sim::Model model_;
   sim::Model agent_model_;

@@ -1,7 +1,9 @@
 // The shooting task with a goalkeeper, a rolling ball or a pass receiver (Experiments 2-9).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "sim/step.hpp"
 #include "task_test_util.hpp"
@@ -175,6 +177,48 @@ TEST(ShootTaskOpponents, AShotTheAssumedKeeperReachesIsWorthLittleAndOnePastItMu
   const rl::Transition past = predicted_shot(fast, {1.6, 0.9}, {3.025, -0.28}, 0.12);
   EXPECT_EQ(past.outcome, kGoal);
   EXPECT_GT(past.reward, 0.5);
+}
+
+// Every look-ahead prediction against a keeper the agent assumes to move (to the ball-goal
+// line, or intercepting, with a still and a rolling ball), action by action in order and again
+// in reverse, over several decisions of several episodes: outcomes, rewards and the predicted
+// states keep the bits recorded before predict() shared the keeper's free path between a
+// plan's clones (OtherPath in shoot_task.cpp). A wrong command taken from that path, or one
+// taken where the clone's keeper or ball is elsewhere, changes the digest.
+TEST(ShootTaskOpponents, KeeperPredictionsKeepTheirRecordedBits) {
+  auto digest_of = [](const ShootTask& task) {
+    std::uint64_t h = 1469598103934665603ULL;
+    auto mix = [&](std::uint64_t v) { h = (h ^ v) * 1099511628211ULL; };
+    const int na = task.num_actions();
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      ShootEpisode e = task.reset(seed);
+      for (int d = 0; d < 8 && e.outcome() == kNone; ++d) {
+        const ShootPlan plan = task.plan(task.view(e));
+        for (int pass = 0; pass < 2; ++pass) {
+          for (int k = 0; k < na; ++k) {
+            ShootPlan clone = plan;
+            const rl::Transition t = task.predict(clone, pass == 0 ? k : na - 1 - k);
+            mix(std::bit_cast<std::uint64_t>(t.reward));
+            mix(static_cast<std::uint64_t>(t.outcome) * 2 + (t.terminal ? 1 : 0));
+            mix(sim::state_hash(clone.world));
+          }
+        }
+        task.step(e, (d * 37 + static_cast<int>(seed)) % na);
+      }
+    }
+    return h;
+  };
+  ShootTaskConfig c = base_config();
+  c.keeper.kind = skills::KeeperKind::dynamic;
+  c.opponent_model = OpponentModel::ball_goal_line;
+  c.target_mode = TargetMode::best_gap;
+  EXPECT_EQ(digest_of(ShootTask(c)), 5832619643043586475ULL) << "still ball, ball-goal line";
+  c.keeper.kind = skills::KeeperKind::competitive;
+  c.opponent_model = OpponentModel::intercept;
+  c.ball_speed = {1.0, 2.0};
+  c.rho = 0.75;
+  c.lead_target = true;
+  EXPECT_EQ(digest_of(ShootTask(c)), 15286486076409237491ULL) << "rolling ball, intercepting";
 }
 
 TEST(ShootTaskOpponents, TheKeeperReactsItsDelayLaterThanTheAgentSees) {
