@@ -1,7 +1,9 @@
 #include "skills/aim.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "common/cpu.hpp"
@@ -189,7 +191,9 @@ Vec2 best_gap_target(const sim::Model& model, Vec2 ball, double kick_speed,
   return best;
 }
 
-double pass_kick_speed(const sim::Model& model, double distance, double arrival_speed, double max_speed) {
+namespace {
+
+double pass_kick_speed_bisected(const sim::Model& model, double distance, double arrival_speed, double max_speed) {
   auto arrival = [&](double v0) {
     return sim::ball_speed_at_distance(model.ball, kicked(model, {}, {1.0, 0.0}, v0), distance);
   };
@@ -200,6 +204,31 @@ double pass_kick_speed(const sim::Model& model, double distance, double arrival_
     (arrival(mid) < arrival_speed ? lo : hi) = mid;
   }
   return hi;
+}
+
+}  // namespace
+
+double pass_kick_speed(const sim::Model& model, double distance, double arrival_speed, double max_speed) {
+  // A look-ahead asks this for each of its clones, mostly with the same inputs (the ball lies
+  // still until the kick, the receiver stands): each thread keeps its last answer with the
+  // inputs it depends on, and gives it again for the same bits (pass_kick_speed_bisected() is
+  // a function of these alone).
+  struct Last {
+    double distance, arrival_speed, max_speed, sliding, rolling, ratio, speed;
+    bool known = false;
+  };
+  thread_local Last last;
+  const sim::BallParams& bp = model.ball;
+  auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
+  if (last.known && same(last.distance, distance) && same(last.arrival_speed, arrival_speed) &&
+      same(last.max_speed, max_speed) && same(last.sliding, bp.sliding_deceleration) &&
+      same(last.rolling, bp.rolling_deceleration) && same(last.ratio, bp.slide_to_roll_ratio)) {
+    return last.speed;
+  }
+  const double speed = pass_kick_speed_bisected(model, distance, arrival_speed, max_speed);
+  last = {distance, arrival_speed, max_speed, bp.sliding_deceleration, bp.rolling_deceleration,
+          bp.slide_to_roll_ratio, speed, true};
+  return speed;
 }
 
 }  // namespace sslrl::skills

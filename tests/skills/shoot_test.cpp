@@ -6,8 +6,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
+#include <thread>
 #include <vector>
 #include <optional>
 
@@ -225,6 +227,44 @@ TEST(Aim, BestGapGivesThePlainScansAimBitForBit) {
   EXPECT_GT(safe, 2000);
   EXPECT_GT(unsafe, 2000);
   EXPECT_GT(symmetric, 1000);
+}
+
+// pass_kick_speed() remembers its last answer per thread: asked again, or after a change of
+// any input (the distance, the speeds, the ball's friction), it gives what a thread that never
+// asked before works out.
+TEST(Aim, PassSpeedGivesAFreshAnswersBitsWhateverWasAskedBefore) {
+  sim::Model m = sim::make_model(sim::FieldPreset::thesis);
+  auto fresh = [](const sim::Model& model, double d, double arrive, double top) {
+    double v = 0.0;
+    std::thread([&] { v = pass_kick_speed(model, d, arrive, top); }).join();
+    return v;
+  };
+  struct Ask {
+    double distance, arrive, top, sliding, rolling, ratio;
+  };
+  const std::vector<Ask> asks = {{2.0, 1.0, 6.5, 3.43, 0.49, 5.0 / 7.0}, {2.0, 1.0, 6.5, 3.43, 0.49, 5.0 / 7.0},
+                                 {2.5, 1.0, 6.5, 3.43, 0.49, 5.0 / 7.0}, {2.5, 1.2, 6.5, 3.43, 0.49, 5.0 / 7.0},
+                                 {2.5, 1.2, 5.0, 3.43, 0.49, 5.0 / 7.0}, {2.5, 1.2, 5.0, 2.9, 0.49, 5.0 / 7.0},
+                                 {2.5, 1.2, 5.0, 2.9, 0.6, 5.0 / 7.0},  {2.5, 1.2, 5.0, 2.9, 0.6, 0.6},
+                                 {2.5, 1.2, 5.0, 2.9, 0.6, 0.6},        {0.0, 1.2, 5.0, 2.9, 0.6, 0.6}};
+  auto model_of = [&](const Ask& a) {
+    sim::Model x = m;
+    x.ball.sliding_deceleration = a.sliding;
+    x.ball.rolling_deceleration = a.rolling;
+    x.ball.slide_to_roll_ratio = a.ratio;
+    return x;
+  };
+  for (std::size_t i = 0; i < asks.size(); ++i) {
+    const Ask& a = asks[i];
+    const double want = fresh(model_of(a), a.distance, a.arrive, a.top);
+    const double got = pass_kick_speed(model_of(a), a.distance, a.arrive, a.top);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << "ask " << i;
+    if (i > 0 && std::memcmp(&a, &asks[i - 1], sizeof(Ask)) != 0) {
+      // Each change of an input changes the answer here, so a stale answer would show.
+      const Ask& b = asks[i - 1];
+      EXPECT_NE(want, fresh(model_of(b), b.distance, b.arrive, b.top)) << "ask " << i;
+    }
+  }
 }
 
 TEST(Aim, PassSpeedBringsTheBallToTheReceiverAtTheAskedSpeed) {
