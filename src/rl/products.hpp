@@ -1,15 +1,16 @@
 #pragma once
 // The network's three matrix products in double, with the bits of Eigen's (3.4) and, where
-// the CPU has AVX2, about twice as fast (docs/performance.md):
+// the CPU has AVX2, about twice as fast, and faster again with AVX-512F (docs/performance.md):
 //   dst = a * b^T   (a layer's pre-activations: rows x inputs times the weights transposed)
 //   dst = a^T * b   (a layer's weight gradient: deltas transposed times the activations)
 //   dst = a * b     (the delta of the layer below: deltas times the weights)
 // Eigen computes these shapes with its blocked kernel (GEBP), which on baseline x86-64 adds
 // each output's products in order, k = 0, 1, ..., from 0 (tests/rl/products_test.cpp checks
-// this shape by shape). Our AVX2 kernel adds them in the same order, four outputs at a time,
-// without fused multiply-adds, so it gives the same bits. It is used only for the shapes
-// where that order is shown (see products.cpp); every other shape, and every CPU without
-// AVX2, goes to Eigen's expression itself.
+// this shape by shape). Our kernels add them in the same order, four (AVX2) or eight
+// (AVX-512) outputs at a time, without fused multiply-adds, so they give the same bits; the
+// widest that rl::fast_exp_detail::vector_isa() allows is taken. They are used only for the
+// shapes where that order is shown (see products.cpp); every other shape, and every CPU
+// without AVX2, goes to Eigen's expression itself.
 
 #include <Eigen/Core>
 #include <vector>

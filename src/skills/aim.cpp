@@ -1,9 +1,7 @@
 #include "skills/aim.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <limits>
 
 #include "common/cpu.hpp"
@@ -219,10 +217,10 @@ double pass_kick_speed(const sim::Model& model, double distance, double arrival_
   };
   thread_local Last last;
   const sim::BallParams& bp = model.ball;
-  auto same = [](double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); };
-  if (last.known && same(last.distance, distance) && same(last.arrival_speed, arrival_speed) &&
-      same(last.max_speed, max_speed) && same(last.sliding, bp.sliding_deceleration) &&
-      same(last.rolling, bp.rolling_deceleration) && same(last.ratio, bp.slide_to_roll_ratio)) {
+  using sim::same_bits;
+  if (last.known && same_bits(last.distance, distance) && same_bits(last.arrival_speed, arrival_speed) &&
+      same_bits(last.max_speed, max_speed) && same_bits(last.sliding, bp.sliding_deceleration) &&
+      same_bits(last.rolling, bp.rolling_deceleration) && same_bits(last.ratio, bp.slide_to_roll_ratio)) {
     return last.speed;
   }
   const double speed = pass_kick_speed_bisected(model, distance, arrival_speed, max_speed);

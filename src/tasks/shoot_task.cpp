@@ -18,12 +18,9 @@
 namespace sslrl::tasks {
 
 using sim::Vec2;
+using sim::same_bits;
 
 namespace {
-
-// Bit for bit (0.0 and -0.0 differ): a memo keyed on these is exactly what computing afresh gives.
-bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
-bool same_bits(Vec2 a, Vec2 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y); }
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegToRad = kPi / 180.0;
