@@ -849,16 +849,32 @@ double ball_touch_reach(const Model& m) {
   return std::max(m.robot.radius + m.ball.radius, std::sqrt(far * far + side * side));
 }
 
+// Upper bounds on a speed |v|. Exact is the rounded norm; L1 is |vx| + |vy|, no square root,
+// above the norm by up to a factor sqrt(2) (and above its rounding by far more than kSlack
+// covers).
+struct ExactSpeed {
+  static double of(Vec2 v) { return std::sqrt(norm_sq(v)); }
+};
+struct L1Speed {
+  static double of(Vec2 v) { return std::abs(v.x) + std::abs(v.y); }
+};
+
 // True if in one control step no robot can reach a wall, a goal, another robot or the ball
 // (nor see it with its kicker), and the ball cannot reach a wall or a goal: a robot moves at
-// most |v| dt + a dt^2 / 2 under its acceleration limit, a ball under friction at most |v| dt.
-// Every bound carries kSlack, so a step it lets through is free by far more than rounding.
+// most |v| dt + a dt^2 / 2 under its acceleration limit (also when sub-stepped: sub-step k's
+// speed is within |v| + k a h), a ball under friction at most |v| dt. Every bound carries
+// kSlack, so a step it lets through is free by far more than rounding. Speed gives |v|:
+// ExactSpeed where the answer itself decides results (the closed-form model takes the free
+// step on it), L1Speed where any sound answer gives the same results (the sub-stepped step
+// only skips stages that would find nothing). The robot-robot pairs come last: a step that is
+// not free mostly fails on a wall or the ball first.
+template <class Speed>
 bool nothing_within_reach(const Model& m, const State& state) {
   const double dt = m.timing.dt;
   const double R = m.robot.radius;
   const double rb = m.ball.radius;
   const BallState& b = state.ball;
-  const double ball_reach = std::sqrt(norm_sq(b.vel)) * dt + kSlack;
+  const double ball_reach = Speed::of(b.vel) * dt + kSlack;
   const Vec2 ball_lo = m.wall_min + Vec2{rb, rb};
   const Vec2 ball_hi = m.wall_max - Vec2{rb, rb};
   if (b.pos.x - ball_reach <= ball_lo.x || b.pos.x + ball_reach >= ball_hi.x ||
@@ -872,18 +888,22 @@ bool nothing_within_reach(const Model& m, const State& state) {
   const Vec2 hi = m.wall_max - Vec2{R, R};
   const double goal_x = 0.5 * m.field.length - R - m.field.goal_wall_thickness;
   const double step_bound = 0.5 * m.robot.max_acceleration * dt * dt + kSlack;
+  const int n = state.num_robots;
   double reach[kMaxRobots];
-  for (int i = 0; i < state.num_robots; ++i) {
+  for (int i = 0; i < n; ++i) {
     const RobotState& r = state.robots[i];
-    const double ri = std::sqrt(norm_sq(r.vel)) * dt + step_bound;
+    const double ri = Speed::of(r.vel) * dt + step_bound;
     reach[i] = ri;
     if (r.pos.x - ri <= lo.x || r.pos.x + ri >= hi.x || r.pos.y - ri <= lo.y || r.pos.y + ri >= hi.y) return false;
     if (std::abs(r.pos.x) + ri >= goal_x) return false;
     const double near_ball = ball_touch + ri + ball_reach;
     if (norm_sq(b.pos - r.pos) <= near_ball * near_ball) return false;
+  }
+  for (int i = 1; i < n; ++i) {
+    const Vec2 p = state.robots[i].pos;
     for (int j = 0; j < i; ++j) {
-      const double near = 2.0 * R + ri + reach[j];
-      if (norm_sq(state.robots[j].pos - r.pos) <= near * near) return false;
+      const double near = 2.0 * R + reach[i] + reach[j];
+      if (norm_sq(state.robots[j].pos - p) <= near * near) return false;
     }
   }
   return true;
@@ -1152,7 +1172,7 @@ bool in_kickable_area(const Model& m, const RobotState& r, Vec2 ball_pos) {
 
 StepEvents step(const Model& m, State& state, const Commands& commands) {
   StepEvents events;
-  if (m.free_motion == FreeMotion::closed_form && nothing_within_reach(m, state)) {
+  if (m.free_motion == FreeMotion::closed_form && nothing_within_reach<ExactSpeed>(m, state)) {
     const double dt = m.timing.dt;
     for (int i = 0; i < state.num_robots; ++i) {
       move_free_robot_closed_form(m.robot, dt, state.robots[i], commands.robot[i]);
@@ -1176,6 +1196,23 @@ StepEvents step(const Model& m, State& state, const Commands& commands) {
     for (int i = 0; i < state.num_robots; ++i) heading(scratch, i);
   }
   const double h = m.sub_dt;
+  if (nothing_within_reach<L1Speed>(m, state)) {
+    // Nothing can touch anything in this control step: the stages that
+    // handle contacts, the push-out and the kickers would all find nothing, so only the
+    // motion runs, sub-step by sub-step as below and with the same bits.
+    BallState& b = state.ball;
+    for (int sub = 0; sub < m.timing.substeps; ++sub) {
+      move_robots(m, state, commands, h, scratch);
+      if (norm_sq(b.vel) <= 0.0) {
+        b.vel = {};
+      } else {
+        b = ball_free_flight(m.ball, b, h);
+      }
+    }
+    ++state.step;
+    apply_rules(m, state, events);
+    return events;
+  }
   for (int sub = 0; sub < m.timing.substeps; ++sub) {
     // An explicit kick looks for the ball in the first sub-step only; auto-kick watches the
     // break-beam through every sub-step.

@@ -28,12 +28,12 @@ constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
 constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 constexpr double norm_sq(Vec2 a) { return dot(a, a); }
 inline double norm(Vec2 a) { return std::sqrt(norm_sq(a)); }
-// Counter-clockwise perpendicular.
 // Bit for bit (0.0 and -0.0 differ, a NaN equals itself): a memo keyed on these gives exactly
 // what computing afresh gives.
 constexpr bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 constexpr bool same_bits(Vec2 a, Vec2 b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y); }
 
+// Counter-clockwise perpendicular.
 constexpr Vec2 perp(Vec2 a) { return {-a.y, a.x}; }
 inline Vec2 unit_from_angle(double angle) { return {std::cos(angle), std::sin(angle)}; }
 // Rotates a vector by the angle whose cosine and sine are given.

@@ -213,6 +213,49 @@ History scramble_history(int robots, int steps, std::uint64_t seed) {
   return h;
 }
 
+// `robots` robots spread over the open field, driving at the ball or in a random direction
+// (now and then in the robot frame) at up to 3.5 m/s and turning, some with auto-kick or kick-now, new commands
+// every 30 steps; every 200 steps the ball is put at a random spot, rolling or sliding at up
+// to 5 m/s. Most steps are free of contacts (the free-step shortcut of the sub-stepped step)
+// and the rest come to a wall, a goal, another robot or the ball from it.
+History open_field_history(FieldPreset field, int robots, int steps, std::uint64_t seed) {
+  const Model m = make_model(field);
+  State s = make_state(seed);
+  Rng rng = Rng::from_seed(seed ^ 0x0FE11DULL);
+  const double hx = 0.5 * m.field.length - 0.3;
+  const double hy = 0.5 * m.field.width - 0.3;
+  for (int i = 0; i < robots; ++i) {
+    add_robot(s, i % 2 == 0 ? Team::blue : Team::yellow, i / 2,
+              {rng.uniform(-hx, hx), rng.uniform(-hy, hy)}, rng.uniform(-3, 3));
+  }
+  Commands c;
+  Digest d;
+  History h;
+  for (int k = 0; k < steps; ++k) {
+    if (k % 200 == 0) {
+      place_ball(m, s, {rng.uniform(-hx, hx), rng.uniform(-hy, hy)},
+                 {rng.uniform(-3.5, 3.5), rng.uniform(-3.5, 3.5)}, rng.uniform() < 0.5);
+    }
+    if (k % 30 == 0) {
+      for (int i = 0; i < s.num_robots; ++i) {
+        Vec2 to = s.ball.pos - s.robots[i].pos;
+        const double len = norm(to);
+        if (len > 0.0) to = to / len;
+        c.robot[i].velocity = rng.uniform() < 0.5 ? to * rng.uniform(0.5, 3.5)
+                                                  : Vec2{rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)};
+        c.robot[i].omega = rng.uniform(-8, 8);
+        c.robot[i].frame = rng.uniform() < 0.3 ? VelocityFrame::robot : VelocityFrame::field;
+        const double kick = rng.uniform();
+        c.robot[i].kick = kick < 0.4 ? KickMode::auto_kick : kick < 0.6 ? KickMode::kick_now : KickMode::none;
+        c.robot[i].kick_speed = rng.uniform(1, 6.5);
+      }
+    }
+    record_step(m, s, c, d, h);
+  }
+  h.digest = d.h;
+  return h;
+}
+
 bool operator==(const History& a, const History& b) {
   return a.digest == b.digest && a.robot_contacts == b.robot_contacts &&
          a.ball_robot == b.ball_robot && a.ball_wall == b.ball_wall && a.ball_goal == b.ball_goal &&
@@ -258,6 +301,17 @@ TEST(StepHistory, RobotsThrownOntoEachOtherAreBitIdenticalToTheAllPairsStep) {
 TEST(StepHistory, BallAtTheGoalMouthIsBitIdenticalToTheFullPath) {
   EXPECT_EQ(goal_mouth_history(false, 6000, 5), (History{0x1229543b340ba69aULL, 0, 22, 22, 35, 0}));
   EXPECT_EQ(goal_mouth_history(true, 6000, 6), (History{0x93c2812535d13923ULL, 106, 20, 33, 24, 1}));
+}
+
+// Recorded from commit 5bf02bb, before the sub-stepped step skipped the contact stages of
+// free control steps.
+TEST(StepHistory, RobotsRoamingTheOpenFieldAreBitIdenticalToTheFullPath) {
+  EXPECT_EQ(open_field_history(FieldPreset::div_b, 1, 6000, 11),
+            (History{0x2094b395ad0362e6ULL, 0, 27, 47, 0, 2}));
+  EXPECT_EQ(open_field_history(FieldPreset::div_b, 4, 6000, 12),
+            (History{0xabd6dedb47366170ULL, 63, 7, 24, 4, 3}));
+  EXPECT_EQ(open_field_history(FieldPreset::div_a, 12, 4000, 13),
+            (History{0xe30e5963ec68da57ULL, 354, 10, 14, 2, 3}));
 }
 
 }  // namespace
