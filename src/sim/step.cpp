@@ -64,14 +64,24 @@ struct Scratch {
   }
 };
 
-void push_unique(StepEvents& events, const Event& e) {
+// Records a collision unless one of the same kind between the same bodies is already recorded
+// in this step. The key is compared as the values passed in (in registers): compared from an
+// Event built just before, it is read back as one word from four byte stores, which waits on
+// store forwarding (4 % of an 11 v 11 step, with robots at the walls).
+void push_collision(StepEvents& events, CollisionKind kind, int robot, int other, Vec2 where, double speed,
+                    bool front = false) {
+  const auto r = static_cast<std::int8_t>(robot);
+  const auto o = static_cast<std::int8_t>(other);
   for (const Event& x : events) {
-    if (x.type == e.type && x.collision == e.collision && x.robot == e.robot &&
-        x.other == e.other) {
-      return;
-    }
+    if (x.type == EventType::collision && x.collision == kind && x.robot == r && x.other == o) return;
   }
-  events.push(e);
+  events.push(Event{.type = EventType::collision,
+                    .collision = kind,
+                    .robot = r,
+                    .other = o,
+                    .front = static_cast<std::uint8_t>(front ? 1 : 0),
+                    .where = where,
+                    .speed = speed});
 }
 
 // ---------------------------------------------------------------------------------------
@@ -276,12 +286,7 @@ bool resolve_pair(const RobotParams& rp, State& state, int i, int j, StepEvents&
     a.vel -= normal * impulse;
     b.vel += normal * impulse;
     if (-vn > kEventSpeed) {
-      push_unique(events, Event{.type = EventType::collision,
-                                .collision = CollisionKind::robot_robot,
-                                .robot = static_cast<std::int8_t>(i),
-                                .other = static_cast<std::int8_t>(j),
-                                .where = a.pos + normal * R,
-                                .speed = -vn});
+      push_collision(events, CollisionKind::robot_robot, i, j, a.pos + normal * R, -vn);
     }
   }
   return true;
@@ -434,12 +439,7 @@ void resolve_robots(const Model& m, State& state, Scratch& scratch, StepEvents& 
       }
     }
     if (hit && impact > kEventSpeed) {
-      push_unique(events, Event{.type = EventType::collision,
-                                .collision = CollisionKind::robot_wall,
-                                .robot = static_cast<std::int8_t>(i),
-                                .other = -1,
-                                .where = r.pos,
-                                .speed = impact});
+      push_collision(events, CollisionKind::robot_wall, i, -1, r.pos, impact);
     }
   }
 }
@@ -645,13 +645,7 @@ void bounce_off_robot(const Model& m, State& state, int index, Vec2 n, bool fron
   b.vel = surface_v + rel_out;
   b.roll_speed = m.ball.slide_to_roll_ratio * norm(b.vel);
   if (-vn > kEventSpeed) {
-    push_unique(events, Event{.type = EventType::collision,
-                              .collision = CollisionKind::ball_robot,
-                              .robot = static_cast<std::int8_t>(index),
-                              .other = -1,
-                              .front = static_cast<std::uint8_t>(front ? 1 : 0),
-                              .where = b.pos - n * m.ball.radius,
-                              .speed = -vn});
+    push_collision(events, CollisionKind::ball_robot, index, -1, b.pos - n * m.ball.radius, -vn, front);
   }
 }
 
@@ -661,12 +655,7 @@ void bounce_off_static(const Model& m, BallState& b, Vec2 n, CollisionKind kind,
   if (vn >= 0.0) return;
   b.vel -= n * ((1.0 + m.ball.wall_restitution) * vn);
   if (-vn > kEventSpeed) {
-    push_unique(events, Event{.type = EventType::collision,
-                              .collision = kind,
-                              .robot = -1,
-                              .other = -1,
-                              .where = b.pos - n * m.ball.radius,
-                              .speed = -vn});
+    push_collision(events, kind, -1, -1, b.pos - n * m.ball.radius, -vn);
   }
 }
 
@@ -859,54 +848,117 @@ struct L1Speed {
   static double of(Vec2 v) { return std::abs(v.x) + std::abs(v.y); }
 };
 
+// What a body can reach in one control step: a robot moves at most |v| dt + a dt^2 / 2 under
+// its acceleration limit (also when sub-stepped: sub-step k's speed is within |v| + k a h), a
+// ball under friction at most |v| dt. Every bound carries kSlack, so what they call out of
+// reach is out of reach by far more than rounding. Speed gives |v|: ExactSpeed where the answer
+// itself decides results (the closed-form model takes the free step on it), L1Speed where any
+// sound answer gives the same results (the sub-stepped step only skips stages that would find
+// nothing).
+template <class Speed>
+struct StepReach {
+  const Model& m;
+  double dt, R, ball_reach, ball_touch, goal_x, step_bound;
+  Vec2 ball_lo, ball_hi, lo, hi;
+
+  StepReach(const Model& model, const BallState& b)
+      : m(model),
+        dt(model.timing.dt),
+        R(model.robot.radius),
+        ball_reach(Speed::of(b.vel) * dt + kSlack),
+        ball_touch(ball_touch_reach(model)),
+        goal_x(0.5 * model.field.length - R - model.field.goal_wall_thickness),
+        step_bound(0.5 * model.robot.max_acceleration * dt * dt + kSlack),
+        ball_lo(model.wall_min + Vec2{model.ball.radius, model.ball.radius}),
+        ball_hi(model.wall_max - Vec2{model.ball.radius, model.ball.radius}),
+        lo(model.wall_min + Vec2{R, R}),
+        hi(model.wall_max - Vec2{R, R}) {}
+
+  // The ball can reach a wall or a goal (as near_goals() sees it).
+  bool ball_at_static(const BallState& b) const {
+    return b.pos.x - ball_reach <= ball_lo.x || b.pos.x + ball_reach >= ball_hi.x ||
+           b.pos.y - ball_reach <= ball_lo.y || b.pos.y + ball_reach >= ball_hi.y ||
+           std::abs(b.pos.x) + ball_reach >= 0.5 * m.field.length - m.field.goal_wall_thickness - m.ball.radius;
+  }
+  double robot_reach(const RobotState& r) const { return Speed::of(r.vel) * dt + step_bound; }
+  bool robot_at_wall(const RobotState& r, double ri) const {
+    return r.pos.x - ri <= lo.x || r.pos.x + ri >= hi.x || r.pos.y - ri <= lo.y || r.pos.y + ri >= hi.y;
+  }
+  bool robot_at_goal(const RobotState& r, double ri) const { return std::abs(r.pos.x) + ri >= goal_x; }
+  // The robot can touch the ball or see it with its kicker.
+  bool robot_at_ball(const RobotState& r, double ri, const BallState& b) const {
+    const double near = ball_touch + ri + ball_reach;
+    return norm_sq(b.pos - r.pos) <= near * near;
+  }
+  bool robots_meet(const RobotState& a, double ra, const RobotState& b, double rb) const {
+    const double near = 2.0 * R + ra + rb;
+    return norm_sq(a.pos - b.pos) <= near * near;
+  }
+};
+
 // True if in one control step no robot can reach a wall, a goal, another robot or the ball
-// (nor see it with its kicker), and the ball cannot reach a wall or a goal: a robot moves at
-// most |v| dt + a dt^2 / 2 under its acceleration limit (also when sub-stepped: sub-step k's
-// speed is within |v| + k a h), a ball under friction at most |v| dt. Every bound carries
-// kSlack, so a step it lets through is free by far more than rounding. Speed gives |v|:
-// ExactSpeed where the answer itself decides results (the closed-form model takes the free
-// step on it), L1Speed where any sound answer gives the same results (the sub-stepped step
-// only skips stages that would find nothing). The robot-robot pairs come last: a step that is
-// not free mostly fails on a wall or the ball first.
+// (nor see it with its kicker), and the ball cannot reach a wall or a goal. The robot-robot
+// pairs come last: a step that is not free mostly fails on a wall or the ball first.
 template <class Speed>
 bool nothing_within_reach(const Model& m, const State& state) {
-  const double dt = m.timing.dt;
-  const double R = m.robot.radius;
-  const double rb = m.ball.radius;
   const BallState& b = state.ball;
-  const double ball_reach = Speed::of(b.vel) * dt + kSlack;
-  const Vec2 ball_lo = m.wall_min + Vec2{rb, rb};
-  const Vec2 ball_hi = m.wall_max - Vec2{rb, rb};
-  if (b.pos.x - ball_reach <= ball_lo.x || b.pos.x + ball_reach >= ball_hi.x ||
-      b.pos.y - ball_reach <= ball_lo.y || b.pos.y + ball_reach >= ball_hi.y) {
-    return false;
-  }
-  // As near_goals() sees it.
-  if (std::abs(b.pos.x) + ball_reach >= 0.5 * m.field.length - m.field.goal_wall_thickness - rb) return false;
-  const double ball_touch = ball_touch_reach(m);
-  const Vec2 lo = m.wall_min + Vec2{R, R};
-  const Vec2 hi = m.wall_max - Vec2{R, R};
-  const double goal_x = 0.5 * m.field.length - R - m.field.goal_wall_thickness;
-  const double step_bound = 0.5 * m.robot.max_acceleration * dt * dt + kSlack;
+  const StepReach<Speed> at(m, b);
+  if (at.ball_at_static(b)) return false;
   const int n = state.num_robots;
   double reach[kMaxRobots];
   for (int i = 0; i < n; ++i) {
     const RobotState& r = state.robots[i];
-    const double ri = Speed::of(r.vel) * dt + step_bound;
-    reach[i] = ri;
-    if (r.pos.x - ri <= lo.x || r.pos.x + ri >= hi.x || r.pos.y - ri <= lo.y || r.pos.y + ri >= hi.y) return false;
-    if (std::abs(r.pos.x) + ri >= goal_x) return false;
-    const double near_ball = ball_touch + ri + ball_reach;
-    if (norm_sq(b.pos - r.pos) <= near_ball * near_ball) return false;
+    reach[i] = at.robot_reach(r);
+    if (at.robot_at_wall(r, reach[i]) || at.robot_at_goal(r, reach[i]) || at.robot_at_ball(r, reach[i], b)) {
+      return false;
+    }
   }
   for (int i = 1; i < n; ++i) {
-    const Vec2 p = state.robots[i].pos;
     for (int j = 0; j < i; ++j) {
-      const double near = 2.0 * R + reach[i] + reach[j];
-      if (norm_sq(state.robots[j].pos - p) <= near * near) return false;
+      if (at.robots_meet(state.robots[i], reach[i], state.robots[j], reach[j])) return false;
     }
   }
   return true;
+}
+
+// Which stages of a sub-stepped control step can find nothing, by the bounds of StepReach
+// (L1Speed). `robots`: no robot can reach a wall, a goal or another robot (resolve_robots()
+// does nothing). `ball`: the ball can reach no wall or goal and no robot can reach it
+// (move_ball() is the free flight and push_out() and fire_kickers() do nothing). A robot that
+// meets a wall stays within its bound, since the wall's clamp moves it toward where it was (a
+// projection onto the box it starts in); pushes out of a goal or another robot have no such
+// bound, so a robot that can meet either makes the ball not free.
+struct FreeParts {
+  bool robots = false;
+  bool ball = false;
+};
+
+FreeParts free_parts(const Model& m, const State& state) {
+  const BallState& b = state.ball;
+  const StepReach<L1Speed> at(m, b);
+  bool robots = true;
+  bool ball = !at.ball_at_static(b);
+  const int n = state.num_robots;
+  double reach[kMaxRobots];
+  for (int i = 0; i < n; ++i) {
+    const RobotState& r = state.robots[i];
+    reach[i] = at.robot_reach(r);
+    if (at.robot_at_ball(r, reach[i], b) || at.robot_at_goal(r, reach[i])) {
+      ball = false;
+      robots = false;
+    } else if (at.robot_at_wall(r, reach[i])) {
+      robots = false;
+      const bool in_box = r.pos.x >= at.lo.x && r.pos.x <= at.hi.x && r.pos.y >= at.lo.y && r.pos.y <= at.hi.y;
+      ball = ball && in_box;
+    }
+    if (!robots && !ball) return {};
+  }
+  for (int i = 1; i < n && (robots || ball); ++i) {
+    for (int j = 0; j < i; ++j) {
+      if (at.robots_meet(state.robots[i], reach[i], state.robots[j], reach[j])) return {};
+    }
+  }
+  return {robots, ball};
 }
 
 // One closed-form control step of a free robot. `c` and `s` are the cos and sin of its
@@ -1196,31 +1248,26 @@ StepEvents step(const Model& m, State& state, const Commands& commands) {
     for (int i = 0; i < state.num_robots; ++i) heading(scratch, i);
   }
   const double h = m.sub_dt;
-  if (nothing_within_reach<L1Speed>(m, state)) {
-    // Nothing can touch anything in this control step: the stages that
-    // handle contacts, the push-out and the kickers would all find nothing, so only the
-    // motion runs, sub-step by sub-step as below and with the same bits.
-    BallState& b = state.ball;
-    for (int sub = 0; sub < m.timing.substeps; ++sub) {
-      move_robots(m, state, commands, h, scratch);
-      if (norm_sq(b.vel) <= 0.0) {
-        b.vel = {};
-      } else {
-        b = ball_free_flight(m.ball, b, h);
-      }
-    }
-    ++state.step;
-    apply_rules(m, state, events);
-    return events;
-  }
+  // The stages that can find nothing in this control step are skipped (free_parts()): the same
+  // bits.
+  const FreeParts free = free_parts(m, state);
   for (int sub = 0; sub < m.timing.substeps; ++sub) {
     // An explicit kick looks for the ball in the first sub-step only; auto-kick watches the
     // break-beam through every sub-step.
     scratch.armed = auto_armed | (sub == 0 ? now_armed : 0u);
     move_robots(m, state, commands, h, scratch);
-    resolve_robots(m, state, scratch, events);
-    move_ball(m, state, commands, h, scratch, events);
-    fire_kickers(m, state, commands, scratch, events);
+    if (!free.robots) resolve_robots(m, state, scratch, events);
+    if (free.ball) {
+      BallState& b = state.ball;
+      if (norm_sq(b.vel) <= 0.0) {
+        b.vel = {};
+      } else {
+        b = ball_free_flight(m.ball, b, h);
+      }
+    } else {
+      move_ball(m, state, commands, h, scratch, events);
+      fire_kickers(m, state, commands, scratch, events);
+    }
   }
   ++state.step;
   apply_rules(m, state, events);
