@@ -5,6 +5,12 @@
 #include <cmath>
 #include <limits>
 
+#include "common/cpu.hpp"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace sslrl::sim {
 
 namespace {
@@ -200,49 +206,149 @@ Vec2 heading(Scratch& scratch, int i) {
   return {scratch.cos_h[i], scratch.sin_h[i]};
 }
 
+// The limits of one sub-step of motion.
+struct MotionLimits {
+  double h;       // s, the sub-step
+  double dv_max;  // m/s, the most the velocity changes in a sub-step
+  double dw_max;  // rad/s, the most the turn rate changes in a sub-step
+  LengthLimit speed;
+  LengthLimit dv;
+
+  MotionLimits(const RobotParams& rp, double sub_dt)
+      : h(sub_dt),
+        dv_max(rp.max_acceleration * sub_dt),
+        dw_max(rp.max_angular_acceleration * sub_dt),
+        speed(rp.max_speed),
+        dv(rp.max_acceleration * sub_dt) {}
+};
+
+// Robot i's velocity target for this sub-step: the command, turned into the field frame by
+// the heading at the start of the sub-step when it is in the robot frame.
+Vec2 velocity_target(Scratch& scratch, const RobotCommand& cmd, int i) {
+  if (cmd.frame != VelocityFrame::robot) return cmd.velocity;
+  const Vec2 head = heading(scratch, i);
+  return rotate(cmd.velocity, head.x, head.y);
+}
+
+// Robot i turns by `turn` in this sub-step: its heading, and its cos and sin if known (else
+// the turn is recorded for heading()).
+void turn_robot(Scratch& scratch, RobotState& r, int i, double turn) {
+  const bool known = ((scratch.heading_known >> i) & 1u) != 0;
+  if (turn != 0.0) {
+    r.heading = wrap_angle(r.heading + turn);
+    if (known) {
+      const double c0 = scratch.cos_h[i];
+      const double s0 = scratch.sin_h[i];
+      double ct, st;
+      small_angle_cos_sin(turn, ct, st);
+      scratch.cos_h[i] = c0 * ct - s0 * st;
+      scratch.sin_h[i] = s0 * ct + c0 * st;
+    }
+  }
+  if (!known) scratch.turns[scratch.turns_recorded][i] = turn;
+}
+
+void move_robot(const RobotParams& rp, const MotionLimits& lim, RobotState& r, const RobotCommand& cmd,
+                Scratch& scratch, int i) {
+  scratch.set_start(i, r.pos);
+  const Vec2 target = clip_length(velocity_target(scratch, cmd, i), lim.speed);
+  // The velocity error shrinks at most by the acceleration limit, along its own direction.
+  const Vec2 dv = clip_length(target - r.vel, lim.dv);
+  const Vec2 v_new = r.vel + dv;
+  r.pos += (r.vel + v_new) * (0.5 * lim.h);  // exact for constant acceleration
+  r.vel = v_new;
+
+  const double w_target = std::clamp(cmd.omega, -rp.max_angular_speed, rp.max_angular_speed);
+  const double w_new = r.omega + std::clamp(w_target - r.omega, -lim.dw_max, lim.dw_max);
+  const double turn = (r.omega + w_new) * (0.5 * lim.h);
+  r.omega = w_new;
+  turn_robot(scratch, r, i, turn);
+  r.kicker_recharge = std::max(0.0, r.kicker_recharge - lim.h);
+}
+
+#if defined(__x86_64__)
+// move_robot() for robots [0, 4k), four at a time in AVX2 lanes: the same operations on each
+// lane (no fused multiply-add: -ffp-contract=off), every branch a per-lane select, so the same
+// bits. Gives k.
+using V4 = double __attribute__((vector_size(32)));
+using M4 = long long __attribute__((vector_size(32)));
+
+__attribute__((target("avx2"))) inline V4 splat4(double x) { return V4{x, x, x, x}; }
+
+__attribute__((target("avx2"))) inline V4 lanes(double a, double b, double c, double d) { return _mm256_setr_pd(a, b, c, d); }
+
+// clip_length() on four vectors (x, y).
+__attribute__((target("avx2"))) inline void clip_length4(V4& x, V4& y, const LengthLimit& l) {
+  const V4 len_sq = x * x + y * y;
+  const M4 above = len_sq > splat4(l.clip_above);
+  if (_mm256_movemask_pd(reinterpret_cast<__m256d>(above)) == 0) return;
+  const V4 len = _mm256_sqrt_pd(len_sq);
+  const M4 clip = above & (len > splat4(l.limit));
+  const V4 scale = splat4(l.limit) / len;
+  x = clip ? x * scale : x;
+  y = clip ? y * scale : y;
+}
+
+// std::clamp(v, lo, hi) lane by lane: lo if v < lo, else hi if hi < v, else v.
+__attribute__((target("avx2"))) inline V4 clamp4(V4 v, double lo, double hi) {
+  const V4 l = splat4(lo);
+  const V4 u = splat4(hi);
+  return v < l ? l : (u < v ? u : v);
+}
+
+__attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, const MotionLimits& lim, State& state,
+                                                     const Commands& commands, Scratch& scratch) {
+  const int n4 = state.num_robots / 4;
+  const V4 half_h = splat4(0.5 * lim.h);
+  for (int g = 0; g < n4; ++g) {
+    RobotState* r = &state.robots[4 * g];
+    const RobotCommand* cmd = &commands.robot[4 * g];
+    Vec2 t[4];
+    for (int k = 0; k < 4; ++k) {
+      scratch.set_start(4 * g + k, r[k].pos);
+      t[k] = velocity_target(scratch, cmd[k], 4 * g + k);
+    }
+    V4 tx = lanes(t[0].x, t[1].x, t[2].x, t[3].x);
+    V4 ty = lanes(t[0].y, t[1].y, t[2].y, t[3].y);
+    clip_length4(tx, ty, lim.speed);
+    const V4 vx = lanes(r[0].vel.x, r[1].vel.x, r[2].vel.x, r[3].vel.x);
+    const V4 vy = lanes(r[0].vel.y, r[1].vel.y, r[2].vel.y, r[3].vel.y);
+    V4 dvx = tx - vx;
+    V4 dvy = ty - vy;
+    clip_length4(dvx, dvy, lim.dv);
+    const V4 nvx = vx + dvx;
+    const V4 nvy = vy + dvy;
+    const V4 px = lanes(r[0].pos.x, r[1].pos.x, r[2].pos.x, r[3].pos.x) + (vx + nvx) * half_h;
+    const V4 py = lanes(r[0].pos.y, r[1].pos.y, r[2].pos.y, r[3].pos.y) + (vy + nvy) * half_h;
+    const V4 om = lanes(r[0].omega, r[1].omega, r[2].omega, r[3].omega);
+    const V4 w_target = clamp4(lanes(cmd[0].omega, cmd[1].omega, cmd[2].omega, cmd[3].omega),
+                               -rp.max_angular_speed, rp.max_angular_speed);
+    const V4 w_new = om + clamp4(w_target - om, -lim.dw_max, lim.dw_max);
+    const V4 turn = (om + w_new) * half_h;
+    const V4 left = lanes(r[0].kicker_recharge, r[1].kicker_recharge, r[2].kicker_recharge, r[3].kicker_recharge) -
+                    splat4(lim.h);
+    const V4 recharge = splat4(0.0) < left ? left : splat4(0.0);  // std::max(0.0, left)
+    for (int k = 0; k < 4; ++k) {
+      r[k].pos = {px[k], py[k]};
+      r[k].vel = {nvx[k], nvy[k]};
+      r[k].omega = w_new[k];
+      turn_robot(scratch, r[k], 4 * g + k, turn[k]);
+      r[k].kicker_recharge = recharge[k];
+    }
+  }
+  return 4 * n4;
+}
+#endif
+
 void move_robots(const Model& m, State& state, const Commands& commands, double h,
                  Scratch& scratch) {
   const RobotParams& rp = m.robot;
-  const double dv_max = rp.max_acceleration * h;
-  const double dw_max = rp.max_angular_acceleration * h;
-  const LengthLimit speed_limit(rp.max_speed);
-  const LengthLimit dv_limit(dv_max);
-  for (int i = 0; i < state.num_robots; ++i) {
-    RobotState& r = state.robots[i];
-    const RobotCommand& cmd = commands.robot[i];
-    scratch.set_start(i, r.pos);
-    Vec2 target = cmd.velocity;
-    // The heading at the start of this sub-step.
-    if (cmd.frame == VelocityFrame::robot) {
-      const Vec2 head = heading(scratch, i);
-      target = rotate(target, head.x, head.y);
-    }
-    target = clip_length(target, speed_limit);
-    // The velocity error shrinks at most by the acceleration limit, along its own direction.
-    const Vec2 dv = clip_length(target - r.vel, dv_limit);
-    const Vec2 v_new = r.vel + dv;
-    r.pos += (r.vel + v_new) * (0.5 * h);  // exact for constant acceleration
-    r.vel = v_new;
-
-    const double w_target = std::clamp(cmd.omega, -rp.max_angular_speed, rp.max_angular_speed);
-    const double w_new = r.omega + std::clamp(w_target - r.omega, -dw_max, dw_max);
-    const double turn = (r.omega + w_new) * (0.5 * h);
-    r.omega = w_new;
-    const bool known = ((scratch.heading_known >> i) & 1u) != 0;
-    if (turn != 0.0) {
-      r.heading = wrap_angle(r.heading + turn);
-      if (known) {
-        const double c0 = scratch.cos_h[i];
-        const double s0 = scratch.sin_h[i];
-        double ct, st;
-        small_angle_cos_sin(turn, ct, st);
-        scratch.cos_h[i] = c0 * ct - s0 * st;
-        scratch.sin_h[i] = s0 * ct + c0 * st;
-      }
-    }
-    if (!known) scratch.turns[scratch.turns_recorded][i] = turn;
-    r.kicker_recharge = std::max(0.0, r.kicker_recharge - h);
-  }
+  const MotionLimits lim(rp, h);
+  int i = 0;
+#if defined(__x86_64__)
+  if (state.num_robots >= 4 && cpu_has_avx2()) i = move_robots_avx2(rp, lim, state, commands, scratch);
+#endif
+  for (; i < state.num_robots; ++i) move_robot(rp, lim, state.robots[i], commands.robot[i], scratch, i);
   if (scratch.heading_known != all_robots(state)) ++scratch.turns_recorded;
 }
 
