@@ -453,12 +453,10 @@ bool find_candidate_pairs(const Model& m, const State& state, Scratch& scratch) 
       const int j = order[b];
       const double dx = x[j] - x[i];
       const double dy = y[j] - y[i];
-      if (dx * dx + dy * dy >= reach_sq) continue;
-      if (i < j) {
-        candidates[i] |= 1u << j;
-      } else {
-        candidates[j] |= 1u << i;
-      }
+      // Without a branch: whether a pair is near is as good as random, and a mispredicted
+      // branch costs more than the OR.
+      const std::uint32_t near = dx * dx + dy * dy < reach_sq ? 1u : 0u;
+      candidates[std::min(i, j)] |= near << std::max(i, j);
     }
   }
   return true;
@@ -518,6 +516,11 @@ void resolve_robots(const Model& m, State& state, Scratch& scratch, StepEvents& 
   const double goal_x = 0.5 * m.field.length - R - m.field.goal_wall_thickness;
   for (int i = 0; i < n; ++i) {
     RobotState& r = state.robots[i];
+    // One branch for the common case, a robot clear of every wall and both goals.
+    if (!((r.pos.x < lo.x) | (r.pos.x > hi.x) | (r.pos.y < lo.y) | (r.pos.y > hi.y) |
+          (std::abs(r.pos.x) > goal_x))) {
+      continue;
+    }
     bool hit = false;
     double impact = 0.0;
     if (r.pos.x < lo.x) { r.pos.x = lo.x; impact = std::max(impact, -r.vel.x); r.vel.x = std::max(0.0, r.vel.x); hit = true; }
