@@ -273,6 +273,8 @@ void move_robot(const RobotParams& rp, const MotionLimits& lim, RobotState& r, c
 using V4 = double __attribute__((vector_size(32)));
 using M4 = long long __attribute__((vector_size(32)));
 
+constexpr double kPi = 3.14159265358979323846;  // as wrap_angle() has it
+
 __attribute__((target("avx2"))) inline V4 splat4(double x) { return V4{x, x, x, x}; }
 
 __attribute__((target("avx2"))) inline V4 lanes(double a, double b, double c, double d) { return _mm256_setr_pd(a, b, c, d); }
@@ -328,11 +330,42 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
     const V4 left = lanes(r[0].kicker_recharge, r[1].kicker_recharge, r[2].kicker_recharge, r[3].kicker_recharge) -
                     splat4(lim.h);
     const V4 recharge = splat4(0.0) < left ? left : splat4(0.0);  // std::max(0.0, left)
+    // turn_robot(): the heading turned where the turn is not zero (a lane leaving (-pi, pi]
+    // wrapped by wrap_angle() alone), the cos and sin turned where known, and the turn
+    // recorded for every lane (heading() reads it only for a robot not yet known).
+    const V4 head = lanes(r[0].heading, r[1].heading, r[2].heading, r[3].heading);
+    V4 turned = head + turn;
+    const M4 wraps = (turned > splat4(kPi)) | (turned <= splat4(-kPi));
+    if (_mm256_movemask_pd(reinterpret_cast<__m256d>(wraps)) != 0) {
+      for (int k = 0; k < 4; ++k) turned[k] = wrap_angle(turned[k]);
+    }
+    const M4 turns = turn != splat4(0.0);
+    const V4 new_head = turns ? turned : head;
+    const unsigned known = (scratch.heading_known >> (4 * g)) & 0xFu;
+    if (known != 0) {
+      const M4 known_lanes = M4{known & 1u, known & 2u, known & 4u, known & 8u} != M4{0, 0, 0, 0};
+      const M4 update = known_lanes & turns;
+      const V4 x2 = turn * turn;
+      V4 ct = 1.0 - x2 * (0.5 - x2 * (1.0 / 24.0 - x2 * (1.0 / 720.0)));
+      V4 st = turn * (1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0))));
+      const V4 size = turn < splat4(0.0) ? -turn : turn;
+      const M4 large = size >= splat4(0.1);  // small_angle_cos_sin() takes std::cos and std::sin
+      if (_mm256_movemask_pd(reinterpret_cast<__m256d>(large & update)) != 0) {
+        for (int k = 0; k < 4; ++k) small_angle_cos_sin(turn[k], ct[k], st[k]);
+      }
+      const auto mask = reinterpret_cast<__m256i>(known_lanes);
+      const auto upd = reinterpret_cast<__m256i>(update);
+      const V4 c0 = _mm256_maskload_pd(&scratch.cos_h[4 * g], mask);
+      const V4 s0 = _mm256_maskload_pd(&scratch.sin_h[4 * g], mask);
+      _mm256_maskstore_pd(&scratch.cos_h[4 * g], upd, c0 * ct - s0 * st);
+      _mm256_maskstore_pd(&scratch.sin_h[4 * g], upd, s0 * ct + c0 * st);
+    }
+    _mm256_storeu_pd(&scratch.turns[scratch.turns_recorded][4 * g], turn);
     for (int k = 0; k < 4; ++k) {
       r[k].pos = {px[k], py[k]};
       r[k].vel = {nvx[k], nvy[k]};
+      r[k].heading = new_head[k];
       r[k].omega = w_new[k];
-      turn_robot(scratch, r[k], 4 * g + k, turn[k]);
       r[k].kicker_recharge = recharge[k];
     }
   }
