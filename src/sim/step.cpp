@@ -55,6 +55,9 @@ struct Scratch {
   int turns_recorded = 0;                  // sub-steps with a turn in `turns`
   double turns[kMaxLazySubsteps][kMaxRobots];  // rad, by sub-step, of robots not yet known
   std::uint32_t armed = 0;                 // bit i: robot i's kicker may fire in this sub-step
+  // Bit i: robot i may be at a wall or a goal after its motion in this sub-step, or another
+  // robot pushed it since. resolve_robots() looks at no other robot.
+  std::uint32_t may_touch_static = 0;
   // The robot-robot broad phase (find_candidate_pairs), kept from sub-step to sub-step while
   // it holds: the robot centres it saw, and bit j of candidates[i] for robots i < j that may
   // touch.
@@ -206,20 +209,39 @@ Vec2 heading(Scratch& scratch, int i) {
   return {scratch.cos_h[i], scratch.sin_h[i]};
 }
 
-// The limits of one sub-step of motion.
+// Where a robot centre is clear of the boundary walls and the goals (resolve_robots()): inside
+// [lo, hi] and |x| <= goal_x.
+struct RobotBounds {
+  Vec2 lo;
+  Vec2 hi;
+  double goal_x;
+
+  explicit RobotBounds(const Model& m)
+      : lo(m.wall_min + Vec2{m.robot.radius, m.robot.radius}),
+        hi(m.wall_max - Vec2{m.robot.radius, m.robot.radius}),
+        goal_x(0.5 * m.field.length - m.robot.radius - m.field.goal_wall_thickness) {}
+  // One branch for the common case, a robot clear of every wall and both goals.
+  bool clear(Vec2 p) const {
+    return !((p.x < lo.x) | (p.x > hi.x) | (p.y < lo.y) | (p.y > hi.y) | (std::abs(p.x) > goal_x));
+  }
+};
+
+// The limits of one sub-step of motion, and where a robot is clear of walls and goals.
 struct MotionLimits {
   double h;       // s, the sub-step
   double dv_max;  // m/s, the most the velocity changes in a sub-step
   double dw_max;  // rad/s, the most the turn rate changes in a sub-step
   LengthLimit speed;
   LengthLimit dv;
+  RobotBounds bounds;
 
-  MotionLimits(const RobotParams& rp, double sub_dt)
+  MotionLimits(const Model& m, double sub_dt)
       : h(sub_dt),
-        dv_max(rp.max_acceleration * sub_dt),
-        dw_max(rp.max_angular_acceleration * sub_dt),
-        speed(rp.max_speed),
-        dv(rp.max_acceleration * sub_dt) {}
+        dv_max(m.robot.max_acceleration * sub_dt),
+        dw_max(m.robot.max_angular_acceleration * sub_dt),
+        speed(m.robot.max_speed),
+        dv(m.robot.max_acceleration * sub_dt),
+        bounds(m) {}
 };
 
 // Robot i's velocity target for this sub-step: the command, turned into the field frame by
@@ -257,6 +279,7 @@ void move_robot(const RobotParams& rp, const MotionLimits& lim, RobotState& r, c
   const Vec2 v_new = r.vel + dv;
   r.pos += (r.vel + v_new) * (0.5 * lim.h);  // exact for constant acceleration
   r.vel = v_new;
+  if (!lim.bounds.clear(r.pos)) scratch.may_touch_static |= 1u << i;
 
   const double w_target = std::clamp(cmd.omega, -rp.max_angular_speed, rp.max_angular_speed);
   const double w_new = r.omega + std::clamp(w_target - r.omega, -lim.dw_max, lim.dw_max);
@@ -322,6 +345,12 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
     const V4 nvy = vy + dvy;
     const V4 px = lanes(r[0].pos.x, r[1].pos.x, r[2].pos.x, r[3].pos.x) + (vx + nvx) * half_h;
     const V4 py = lanes(r[0].pos.y, r[1].pos.y, r[2].pos.y, r[3].pos.y) + (vy + nvy) * half_h;
+    const V4 ax = px < splat4(0.0) ? -px : px;
+    const M4 not_clear = (px < splat4(lim.bounds.lo.x)) | (px > splat4(lim.bounds.hi.x)) |
+                         (py < splat4(lim.bounds.lo.y)) | (py > splat4(lim.bounds.hi.y)) |
+                         (ax > splat4(lim.bounds.goal_x));
+    scratch.may_touch_static |= static_cast<std::uint32_t>(_mm256_movemask_pd(reinterpret_cast<__m256d>(not_clear)))
+                                << (4 * g);
     const V4 om = lanes(r[0].omega, r[1].omega, r[2].omega, r[3].omega);
     const V4 w_target = clamp4(lanes(cmd[0].omega, cmd[1].omega, cmd[2].omega, cmd[3].omega),
                                -rp.max_angular_speed, rp.max_angular_speed);
@@ -376,7 +405,8 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
 void move_robots(const Model& m, State& state, const Commands& commands, double h,
                  Scratch& scratch) {
   const RobotParams& rp = m.robot;
-  const MotionLimits lim(rp, h);
+  const MotionLimits lim(m, h);
+  scratch.may_touch_static = 0;
   int i = 0;
 #if defined(__x86_64__)
   if (state.num_robots >= 4 && cpu_has_avx2()) i = move_robots_avx2(rp, lim, state, commands, scratch);
@@ -407,7 +437,7 @@ Vec2 closest_on_segment(Vec2 a, Vec2 b, Vec2 p) {
 
 // Robots i < j, if they overlap: each moves half the overlap apart (equal masses), and an
 // impulse along the normal conserves momentum. Returns true if they overlapped (and moved).
-bool resolve_pair(const RobotParams& rp, State& state, int i, int j, StepEvents& events) {
+bool resolve_pair(const RobotParams& rp, State& state, int i, int j, StepEvents& events, std::uint32_t& pushed) {
   const double R = rp.radius;
   RobotState& a = state.robots[i];
   RobotState& b = state.robots[j];
@@ -419,6 +449,7 @@ bool resolve_pair(const RobotParams& rp, State& state, int i, int j, StepEvents&
   const double overlap = 2.0 * R - dist;
   a.pos -= normal * (0.5 * overlap + kSkin);
   b.pos += normal * (0.5 * overlap + kSkin);
+  pushed |= (1u << i) | (1u << j);
   const double vn = dot(b.vel - a.vel, normal);
   if (vn < 0.0) {
     const double impulse = -(1.0 + rp.robot_restitution) * vn * 0.5;  // per unit mass
@@ -432,10 +463,11 @@ bool resolve_pair(const RobotParams& rp, State& state, int i, int j, StepEvents&
 }
 
 // Every pair from (i, j) on, in the order i ascending, then j ascending.
-void resolve_pairs_from(const RobotParams& rp, State& state, int i, int j, StepEvents& events) {
+void resolve_pairs_from(const RobotParams& rp, State& state, int i, int j, StepEvents& events,
+                        std::uint32_t& pushed) {
   const int n = state.num_robots;
   for (; i < n; ++i, j = i + 1) {
-    for (; j < n; ++j) resolve_pair(rp, state, i, j, events);
+    for (; j < n; ++j) resolve_pair(rp, state, i, j, events, pushed);
   }
 }
 
@@ -466,13 +498,17 @@ bool find_candidate_pairs(const Model& m, const State& state, Scratch& scratch) 
   constexpr int kStrips = 64;
   const double width = std::max(1.001 * reach, (x_max - x_min) / (kStrips - 1));
   const double per_width = 1.0 / width;
+  auto strip_of = [&](double xk) { return std::min(kStrips - 1, static_cast<int>((xk - x_min) * per_width)); };
+  // Strips 0 .. used - 1 hold robots (the strip index grows with x).
+  const int used = strip_of(x_max) + 1;
   std::uint8_t strip[kMaxRobots];
-  int first[kStrips + 2] = {};  // robots of strip b: order[first[b]] .. order[first[b + 1] - 1]
+  int first[kStrips + 2];  // robots of strip b: order[first[b]] .. order[first[b + 1] - 1]
+  std::fill(first, first + used + 2, 0);
   for (int k = 0; k < n; ++k) {
-    strip[k] = static_cast<std::uint8_t>(std::min(kStrips - 1, static_cast<int>((x[k] - x_min) * per_width)));
+    strip[k] = static_cast<std::uint8_t>(strip_of(x[k]));
     ++first[strip[k] + 2];
   }
-  for (int b = 2; b < kStrips + 2; ++b) first[b] += first[b - 1];
+  for (int b = 2; b < used + 2; ++b) first[b] += first[b - 1];
   std::int8_t order[kMaxRobots];
   for (int k = 0; k < n; ++k) order[first[strip[k] + 1]++] = static_cast<std::int8_t>(k);
   // Now first[b] is where strip b starts, and first[b + 1] where it ends.
@@ -481,7 +517,7 @@ bool find_candidate_pairs(const Model& m, const State& state, Scratch& scratch) 
   for (int a = 0; a < n; ++a) {
     const int i = order[a];
     // The rest of robot i's strip and the whole next one.
-    const int end = first[std::min(kStrips, strip[i] + 2)];
+    const int end = first[std::min(used, strip[i] + 2)];
     for (int b = a + 1; b < end; ++b) {
       const int j = order[b];
       const double dx = x[j] - x[i];
@@ -504,7 +540,7 @@ void resolve_robot_pairs(const Model& m, State& state, Scratch& scratch, StepEve
   const RobotParams& rp = m.robot;
   const int n = state.num_robots;
   if (n < kBroadPhaseMinRobots) {
-    resolve_pairs_from(rp, state, 0, 1, events);
+    resolve_pairs_from(rp, state, 0, 1, events, scratch.may_touch_static);
     return;
   }
   const double margin_sq = kPairMargin * kPairMargin;
@@ -520,7 +556,7 @@ void resolve_robot_pairs(const Model& m, State& state, Scratch& scratch, StepEve
   }
   if (!scratch.candidates_hold) {
     if (!find_candidate_pairs(m, state, scratch)) {
-      resolve_pairs_from(rp, state, 0, 1, events);
+      resolve_pairs_from(rp, state, 0, 1, events, scratch.may_touch_static);
       return;
     }
     scratch.candidates_hold = true;
@@ -528,9 +564,9 @@ void resolve_robot_pairs(const Model& m, State& state, Scratch& scratch, StepEve
   for (int i = 0; i < n; ++i) {
     for (std::uint32_t rest = scratch.candidates[i]; rest != 0; rest &= rest - 1) {
       const int j = std::countr_zero(rest);
-      if (resolve_pair(rp, state, i, j, events) && (moved_far(i) || moved_far(j))) {
+      if (resolve_pair(rp, state, i, j, events, scratch.may_touch_static) && (moved_far(i) || moved_far(j))) {
         scratch.candidates_hold = false;
-        resolve_pairs_from(rp, state, i, j + 1, events);
+        resolve_pairs_from(rp, state, i, j + 1, events, scratch.may_touch_static);
         return;
       }
     }
@@ -540,20 +576,17 @@ void resolve_robot_pairs(const Model& m, State& state, Scratch& scratch, StepEve
 void resolve_robots(const Model& m, State& state, Scratch& scratch, StepEvents& events) {
   const RobotParams& rp = m.robot;
   const double R = rp.radius;
-  const int n = state.num_robots;
   resolve_robot_pairs(m, state, scratch, events);
-  // Boundary walls: axis-aligned, the robot stays inside. (Read before the loop: the
+  // Boundary walls: axis-aligned, the robot stays inside. Only the robots move_robots() or a
+  // push put where they may touch one (the others are clear). (Read before the loop: the
   // compiler cannot tell the model from the robots it writes.)
-  const Vec2 lo = m.wall_min + Vec2{R, R};
-  const Vec2 hi = m.wall_max - Vec2{R, R};
-  const double goal_x = 0.5 * m.field.length - R - m.field.goal_wall_thickness;
-  for (int i = 0; i < n; ++i) {
+  const RobotBounds bounds(m);
+  const Vec2 lo = bounds.lo;
+  const Vec2 hi = bounds.hi;
+  for (std::uint32_t rest = scratch.may_touch_static; rest != 0; rest &= rest - 1) {
+    const int i = std::countr_zero(rest);
     RobotState& r = state.robots[i];
-    // One branch for the common case, a robot clear of every wall and both goals.
-    if (!((r.pos.x < lo.x) | (r.pos.x > hi.x) | (r.pos.y < lo.y) | (r.pos.y > hi.y) |
-          (std::abs(r.pos.x) > goal_x))) {
-      continue;
-    }
+    if (bounds.clear(r.pos)) continue;
     bool hit = false;
     double impact = 0.0;
     if (r.pos.x < lo.x) { r.pos.x = lo.x; impact = std::max(impact, -r.vel.x); r.vel.x = std::max(0.0, r.vel.x); hit = true; }
@@ -561,7 +594,7 @@ void resolve_robots(const Model& m, State& state, Scratch& scratch, StepEvents& 
     if (r.pos.y < lo.y) { r.pos.y = lo.y; impact = std::max(impact, -r.vel.y); r.vel.y = std::max(0.0, r.vel.y); hit = true; }
     if (r.pos.y > hi.y) { r.pos.y = hi.y; impact = std::max(impact, r.vel.y); r.vel.y = std::min(0.0, r.vel.y); hit = true; }
     // Goal walls and posts.
-    if (std::abs(r.pos.x) > goal_x) {
+    if (std::abs(r.pos.x) > bounds.goal_x) {
       for (const Segment& seg : m.obstacles()) {
         const double reach = R + seg.half_thickness;
         if (apart(seg, r.pos, r.pos, reach)) continue;
