@@ -325,6 +325,7 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
                                                      const Commands& commands, Scratch& scratch) {
   const int n4 = state.num_robots / 4;
   const V4 half_h = splat4(0.5 * lim.h);
+  std::uint32_t may_touch_static = 0;  // kept in a register, stored once
   for (int g = 0; g < n4; ++g) {
     RobotState* r = &state.robots[4 * g];
     const RobotCommand* cmd = &commands.robot[4 * g];
@@ -349,8 +350,7 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
     const M4 not_clear = (px < splat4(lim.bounds.lo.x)) | (px > splat4(lim.bounds.hi.x)) |
                          (py < splat4(lim.bounds.lo.y)) | (py > splat4(lim.bounds.hi.y)) |
                          (ax > splat4(lim.bounds.goal_x));
-    scratch.may_touch_static |= static_cast<std::uint32_t>(_mm256_movemask_pd(reinterpret_cast<__m256d>(not_clear)))
-                                << (4 * g);
+    may_touch_static |= static_cast<std::uint32_t>(_mm256_movemask_pd(reinterpret_cast<__m256d>(not_clear))) << (4 * g);
     const V4 om = lanes(r[0].omega, r[1].omega, r[2].omega, r[3].omega);
     const V4 w_target = clamp4(lanes(cmd[0].omega, cmd[1].omega, cmd[2].omega, cmd[3].omega),
                                -rp.max_angular_speed, rp.max_angular_speed);
@@ -398,6 +398,7 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
       r[k].kicker_recharge = recharge[k];
     }
   }
+  scratch.may_touch_static |= may_touch_static;
   return 4 * n4;
 }
 #endif
