@@ -58,6 +58,9 @@ struct Scratch {
   // Bit i: robot i may be at a wall or a goal after its motion in this sub-step, or another
   // robot pushed it since. resolve_robots() looks at no other robot.
   std::uint32_t may_touch_static = 0;
+  // Bit i: robot i is near enough to the ball to see it with its kicker, as push_out() left
+  // the ball (all robots if it moved the ball). fire_kickers() looks at no other robot.
+  std::uint32_t near_ball = 0;
   // The robot-robot broad phase (find_candidate_pairs), kept from sub-step to sub-step while
   // it holds: the robot centres it saw, and bit j of candidates[i] for robots i < j that may
   // touch.
@@ -784,10 +787,15 @@ void kick(const Model& m, State& state, int index, const RobotCommand& cmd, Step
                     .offset = offset});
 }
 
+// The farthest a ball centre can be from a robot centre for its kicker to see it (a bound on
+// the kickable box's far corner).
+double kick_reach(const Model& m) {
+  return m.robot.front_distance + m.ball.radius + m.kicker.kickable_depth + m.kicker.kickable_half_width;
+}
+
 bool kickable(const Model& m, Scratch& scratch, const RobotState& r, int index, Vec2 p) {
   const Vec2 rel = p - r.pos;
-  const double reach = m.robot.front_distance + m.ball.radius + m.kicker.kickable_depth +
-                       m.kicker.kickable_half_width;
+  const double reach = kick_reach(m);
   if (norm_sq(rel) > reach * reach) return false;
   const Vec2 head = heading(scratch, index);
   const double c = head.x;
@@ -846,11 +854,16 @@ void push_out(const Model& m, State& state, const Commands& commands, Scratch& s
               StepEvents& events) {
   BallState& b = state.ball;
   const double rb = m.ball.radius;
+  const double touch = m.robot.radius + rb;
+  const double near = std::max(touch, kick_reach(m));
+  const Vec2 start = b.pos;
+  std::uint32_t near_ball = 0;
   for (int i = 0; i < state.num_robots; ++i) {
     const RobotState& r = state.robots[i];
     const Vec2 rel = b.pos - r.pos;
-    const double reach = m.robot.radius + rb;
-    if (norm_sq(rel) >= reach * reach) continue;
+    const double dist_sq = norm_sq(rel);
+    if (dist_sq <= near * near) near_ball |= 1u << i;
+    if (dist_sq >= touch * touch) continue;
     const Vec2 head = heading(scratch, i);
     const BodyContact c = body_contact(m, head.x, head.y, rel);
     if (c.dist >= rb) continue;
@@ -881,6 +894,9 @@ void push_out(const Model& m, State& state, const Commands& commands, Scratch& s
   if (b.pos.x > hi.x) { b.pos.x = hi.x; bounce_off_static(m, b, {-1, 0}, CollisionKind::ball_wall, events); }
   if (b.pos.y < lo.y) { b.pos.y = lo.y; bounce_off_static(m, b, {0, 1}, CollisionKind::ball_wall, events); }
   if (b.pos.y > hi.y) { b.pos.y = hi.y; bounce_off_static(m, b, {0, -1}, CollisionKind::ball_wall, events); }
+  // A robot not near the ball where it is now cannot see it (kickable() says no on the same
+  // squared distance).
+  scratch.near_ball = same_bits(b.pos, start) ? near_ball : all_robots(state);
 }
 
 void move_ball(const Model& m, State& state, const Commands& commands, double h,
@@ -950,11 +966,14 @@ void move_ball(const Model& m, State& state, const Commands& commands, double h,
 // Stage: armed kickers fire when their break-beam sees the ball.
 void fire_kickers(const Model& m, State& state, const Commands& commands, Scratch& scratch,
                   StepEvents& events) {
-  if (scratch.armed == 0) return;
-  for (int i = 0; i < state.num_robots; ++i) {
+  // Only robots near the ball (push_out()), in index order; a kick may move the ball, and
+  // then every armed robot after it is looked at.
+  for (std::uint32_t rest = scratch.armed & scratch.near_ball; rest != 0; rest &= rest - 1) {
+    const int i = std::countr_zero(rest);
     if (!kicker_ready(state, scratch, i)) continue;
     if (kickable(m, scratch, state.robots[i], i, state.ball.pos)) {
       kick(m, state, i, commands.robot[i], events, scratch);
+      rest |= scratch.armed & all_robots(state) & ~((2u << i) - 1u);
     }
   }
 }

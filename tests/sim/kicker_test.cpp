@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "sim_test_util.hpp"
 
@@ -155,6 +156,33 @@ TEST(Kicker, MovingBallLeavesOffTarget) {
   ASSERT_TRUE(ev.has(EventType::kick));
   const double angle = std::atan2(k.s.ball.vel.y, k.s.ball.vel.x);
   EXPECT_NEAR(angle, std::atan2(k.m.kicker.tangential_share * vt, 5.0), 0.01);
+}
+
+// A robot driven onto the ball shoves it (the push-out) into another robot's kickable box:
+// that kicker fires in the same sub-step, as when it looks at the ball after every push.
+TEST(Kicker, FiresInTheSubStepAPushOutBringsTheBallIntoItsBox) {
+  const Model m = make_model(FieldPreset::div_b);
+  State s = make_state(3);
+  place_ball(m, s, {0.0, 0.0});
+  const Vec2 pushed{m.ball.radius + 0.055, 0.0};
+  // Robot 0 faces where the ball will be, 11.5 cm away (inside its kickable box), and is
+  // farther from where the ball is than its kicker can see.
+  const double at = 0.25 * std::numbers::pi;
+  const Vec2 where = pushed + unit_from_angle(at) * 0.115;
+  add_robot(s, Team::yellow, 0, where, at + std::numbers::pi);
+  const double reach = m.robot.front_distance + m.ball.radius + m.kicker.kickable_depth + m.kicker.kickable_half_width;
+  ASSERT_GT(norm(where - s.ball.pos), reach);
+  // Robot 1 overlaps the ball from behind: its push-out, after robot 0 has been looked at,
+  // moves the ball 7.65 cm along +x, out through its kicker plate.
+  add_robot(s, Team::blue, 0, {-0.02, 0.0}, 0.0);
+  Commands c;
+  c.robot[0].kick = KickMode::auto_kick;
+  c.robot[0].kick_speed = 3.0;
+  const StepEvents ev = step(m, s, c);
+  ASSERT_TRUE(ev.has(EventType::kick));
+  EXPECT_EQ(ev.find(EventType::kick)->robot, 0);
+  // Kicked in the first sub-step: the recharge has run down over the other three.
+  EXPECT_NEAR(s.robots[0].kicker_recharge, m.kicker.recharge_time - 3.0 * m.sub_dt, 1e-12);
 }
 
 }  // namespace
