@@ -1,5 +1,6 @@
 #include "sim/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -100,6 +101,9 @@ Model make_model(const ModelParams& params) {
   const double R = m.robot.radius;
   const double d = m.robot.front_distance;
   m.front_half_width = std::sqrt(std::max(0.0, R * R - d * d));
+  const double far = d + m.ball.radius + m.kicker.kickable_depth;
+  const double side = m.kicker.kickable_half_width;
+  m.ball_touch_reach = std::max(R + m.ball.radius, std::sqrt(far * far + side * side));
   m.wall_max = {0.5 * m.field.length + m.field.goal_boundary_width,
                 0.5 * m.field.width + m.field.boundary_width};
   m.wall_min = -m.wall_max;

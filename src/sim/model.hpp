@@ -134,6 +134,9 @@ struct Model : ModelParams {
   // Derived at make_model(), never set by hand.
   double sub_dt = 0.0;                  // s, timing.dt / timing.substeps
   double front_half_width = 0.0;        // m, half the chord of the flat front
+  // m, the farthest a ball centre can be from a robot centre and touch its body (R + r_b) or
+  // be seen by its kicker's break-beam (the far corner of the kickable box)
+  double ball_touch_reach = 0.0;
   Vec2 wall_min;                        // m, inner side of the boundary walls
   Vec2 wall_max;
   std::array<Segment, kMaxSegments> segments{};

@@ -53,7 +53,9 @@ struct Scratch {
   std::uint32_t heading_known = 0;
   double heading_at_start[kMaxRobots];     // rad
   int turns_recorded = 0;                  // sub-steps with a turn in `turns`
-  double turns[kMaxLazySubsteps][kMaxRobots];  // rad, by sub-step, of robots not yet known
+  // rad, by sub-step, of robots not yet known (the AVX2 lanes write it for known ones too, where
+  // nothing reads it)
+  double turns[kMaxLazySubsteps][kMaxRobots];
   std::uint32_t armed = 0;                 // bit i: robot i's kicker may fire in this sub-step
   // Bit i: robot i may be at a wall or a goal after its motion in this sub-step, or another
   // robot pushed it since. resolve_robots() looks at no other robot.
@@ -295,7 +297,7 @@ void move_robot(const RobotParams& rp, const MotionLimits& lim, RobotState& r, c
 #if defined(__x86_64__)
 // move_robot() for robots [0, 4k), four at a time in AVX2 lanes: the same operations on each
 // lane (no fused multiply-add: -ffp-contract=off), every branch a per-lane select, so the same
-// bits. Gives k.
+// bits. Gives 4k, where the scalar code goes on.
 using V4 = double __attribute__((vector_size(32)));
 using M4 = long long __attribute__((vector_size(32)));
 
@@ -1025,14 +1027,6 @@ void apply_rules(const Model& m, State& state, StepEvents& events) {
 // ---------------------------------------------------------------------------------------
 // Closed-form free motion (Model::free_motion = closed_form).
 
-// The farthest a ball centre can be from a robot centre and touch the body (R + rb) or be seen
-// by the kicker's break-beam (the far corner of the kickable box).
-double ball_touch_reach(const Model& m) {
-  const double far = m.robot.front_distance + m.ball.radius + m.kicker.kickable_depth;
-  const double side = m.kicker.kickable_half_width;
-  return std::max(m.robot.radius + m.ball.radius, std::sqrt(far * far + side * side));
-}
-
 // Upper bounds on a speed |v|. Exact is the rounded norm; L1 is |vx| + |vy|, no square root,
 // above the norm by up to a factor sqrt(2) (and above its rounding by far more than kSlack
 // covers).
@@ -1061,7 +1055,7 @@ struct StepReach {
         dt(model.timing.dt),
         R(model.robot.radius),
         ball_reach(Speed::of(b.vel) * dt + kSlack),
-        ball_touch(ball_touch_reach(model)),
+        ball_touch(model.ball_touch_reach),
         goal_x(0.5 * model.field.length - R - model.field.goal_wall_thickness),
         step_bound(0.5 * model.robot.max_acceleration * dt * dt + kSlack),
         ball_lo(model.wall_min + Vec2{model.ball.radius, model.ball.radius}),
@@ -1246,7 +1240,7 @@ int free_horizon(const Model& m, const State& state, const Commands& commands, i
   lasts(std::min({b.pos.x - ball_lo.x, ball_hi.x - b.pos.x, b.pos.y - ball_lo.y, ball_hi.y - b.pos.y}), ball_q);
   lasts(0.5 * m.field.length - m.field.goal_wall_thickness - rb - std::abs(b.pos.x), ball_q);
   lasts(0.5 * m.field.width + rb - std::abs(b.pos.y), ball_q);
-  const double ball_touch = ball_touch_reach(m);
+  const double ball_touch = m.ball_touch_reach;
   const Vec2 lo = m.wall_min + Vec2{R, R};
   const Vec2 hi = m.wall_max - Vec2{R, R};
   const double goal_x = 0.5 * m.field.length - R - m.field.goal_wall_thickness;
