@@ -385,7 +385,12 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
       const V4 size = turn < splat4(0.0) ? -turn : turn;
       const M4 large = size >= splat4(0.1);  // small_angle_cos_sin() takes std::cos and std::sin
       if (_mm256_movemask_pd(reinterpret_cast<__m256d>(large & update)) != 0) {
-        for (int k = 0; k < 4; ++k) small_angle_cos_sin(turn[k], ct[k], st[k]);
+        for (int k = 0; k < 4; ++k) {
+          double c, sn;
+          small_angle_cos_sin(turn[k], c, sn);
+          ct[k] = c;
+          st[k] = sn;
+        }
       }
       const auto mask = reinterpret_cast<__m256i>(known_lanes);
       const auto upd = reinterpret_cast<__m256i>(update);

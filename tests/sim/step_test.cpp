@@ -110,8 +110,12 @@ void record_step(const Model& m, State& s, const Commands& c, Digest& d, History
 // `per_team` robots a side packed 0.25 m apart around the centre, all driving at the
 // ball (or the centre when `pile_up`) at up to full speed, turning, with auto-kick, new
 // commands every 20 steps; the ball is put back at a random spot every 300 steps.
-History crowd_history(FieldPreset field, int per_team, int steps, bool pile_up, std::uint64_t seed) {
-  const Model m = make_model(field);
+History crowd_history(FieldPreset field, int per_team, int steps, bool pile_up, std::uint64_t seed,
+                      int substeps = 4) {
+  ModelParams params;
+  params.field = field_preset(field);
+  params.timing.substeps = substeps;
+  const Model m = make_model(params);
   State s = make_state(seed);
   for (int i = 0; i < per_team; ++i) {
     add_robot(s, Team::blue, i, {-0.2 - 0.25 * (i % 4), -0.6 + 0.25 * (i / 4)}, 0.0);
@@ -301,6 +305,18 @@ TEST(StepHistory, RobotsThrownOntoEachOtherAreBitIdenticalToTheAllPairsStep) {
 TEST(StepHistory, BallAtTheGoalMouthIsBitIdenticalToTheFullPath) {
   EXPECT_EQ(goal_mouth_history(false, 6000, 5), (History{0x1229543b340ba69aULL, 0, 22, 22, 35, 0}));
   EXPECT_EQ(goal_mouth_history(true, 6000, 6), (History{0x93c2812535d13923ULL, 106, 20, 33, 24, 1}));
+}
+
+// One sub-step per control step (turns of up to 0.17 rad a sub-step, beyond the small-angle
+// series), 16 (the most turns a step records for headings not yet known) and 17 (every heading
+// known from the start): recorded from commit 5bf02bb, before robots moved four at a time.
+TEST(StepHistory, CrowdsWithOneOrSixteenSubStepsAreBitIdenticalToTheScalarStep) {
+  EXPECT_EQ(crowd_history(FieldPreset::div_b, 6, 1500, false, 21, 1),
+            (History{0x79574389922f59d6ULL, 1655, 54, 27, 2, 2}));
+  EXPECT_EQ(crowd_history(FieldPreset::div_a, 11, 500, false, 22, 16),
+            (History{0x71e2d641487fa866ULL, 1376, 47, 2, 0, 0}));
+  EXPECT_EQ(crowd_history(FieldPreset::div_a, 11, 500, false, 23, 17),
+            (History{0x143788ca817c107cULL, 846, 18, 1, 0, 1}));
 }
 
 // Recorded from commit 5bf02bb, before the sub-stepped step skipped the contact stages of
