@@ -228,17 +228,22 @@ History open_field_history(FieldPreset field, int robots, int steps, std::uint64
   Rng rng = Rng::from_seed(seed ^ 0x0FE11DULL);
   const double hx = 0.5 * m.field.length - 0.3;
   const double hy = 0.5 * m.field.width - 0.3;
+  // Each draw in a statement of its own: the order in which a call's arguments are worked out
+  // differs between compilers (a braced list's is fixed).
   for (int i = 0; i < robots; ++i) {
-    add_robot(s, i % 2 == 0 ? Team::blue : Team::yellow, i / 2,
-              {rng.uniform(-hx, hx), rng.uniform(-hy, hy)}, rng.uniform(-3, 3));
+    const Vec2 at{rng.uniform(-hx, hx), rng.uniform(-hy, hy)};
+    const double heading = rng.uniform(-3, 3);
+    add_robot(s, i % 2 == 0 ? Team::blue : Team::yellow, i / 2, at, heading);
   }
   Commands c;
   Digest d;
   History h;
   for (int k = 0; k < steps; ++k) {
     if (k % 200 == 0) {
-      place_ball(m, s, {rng.uniform(-hx, hx), rng.uniform(-hy, hy)},
-                 {rng.uniform(-3.5, 3.5), rng.uniform(-3.5, 3.5)}, rng.uniform() < 0.5);
+      const Vec2 at{rng.uniform(-hx, hx), rng.uniform(-hy, hy)};
+      const Vec2 vel{rng.uniform(-3.5, 3.5), rng.uniform(-3.5, 3.5)};
+      const bool sliding = rng.uniform() < 0.5;
+      place_ball(m, s, at, vel, sliding);
     }
     if (k % 30 == 0) {
       for (int i = 0; i < s.num_robots; ++i) {
@@ -323,11 +328,11 @@ TEST(StepHistory, CrowdsWithOneOrSixteenSubStepsAreBitIdenticalToTheScalarStep) 
 // free control steps.
 TEST(StepHistory, RobotsRoamingTheOpenFieldAreBitIdenticalToTheFullPath) {
   EXPECT_EQ(open_field_history(FieldPreset::div_b, 1, 6000, 11),
-            (History{0x2094b395ad0362e6ULL, 0, 27, 47, 0, 2}));
+            (History{0x7d51502dfc0a3d07ULL, 0, 0, 24, 2, 0}));
   EXPECT_EQ(open_field_history(FieldPreset::div_b, 4, 6000, 12),
-            (History{0xabd6dedb47366170ULL, 63, 7, 24, 4, 3}));
+            (History{0x592bcd736eeff160ULL, 121, 16, 25, 8, 1}));
   EXPECT_EQ(open_field_history(FieldPreset::div_a, 12, 4000, 13),
-            (History{0xe30e5963ec68da57ULL, 354, 10, 14, 2, 3}));
+            (History{0xe7622848ccbb0414ULL, 277, 9, 9, 0, 1}));
 }
 
 }  // namespace
