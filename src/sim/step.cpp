@@ -6,10 +6,7 @@
 #include <limits>
 
 #include "common/cpu.hpp"
-
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
+#include "common/lanes4.hpp"
 
 namespace sslrl::sim {
 
@@ -229,20 +226,19 @@ struct RobotBounds {
   bool clear(Vec2 p) const {
     return !((p.x < lo.x) | (p.x > hi.x) | (p.y < lo.y) | (p.y > hi.y) | (std::abs(p.x) > goal_x));
   }
+  bool inside_walls(Vec2 p) const { return p.x >= lo.x && p.x <= hi.x && p.y >= lo.y && p.y <= hi.y; }
 };
 
 // The limits of one sub-step of motion, and where a robot is clear of walls and goals.
 struct MotionLimits {
   double h;       // s, the sub-step
-  double dv_max;  // m/s, the most the velocity changes in a sub-step
   double dw_max;  // rad/s, the most the turn rate changes in a sub-step
   LengthLimit speed;
-  LengthLimit dv;
+  LengthLimit dv;  // the most the velocity changes in a sub-step
   RobotBounds bounds;
 
   MotionLimits(const Model& m, double sub_dt)
       : h(sub_dt),
-        dv_max(m.robot.max_acceleration * sub_dt),
         dw_max(m.robot.max_angular_acceleration * sub_dt),
         speed(m.robot.max_speed),
         dv(m.robot.max_acceleration * sub_dt),
@@ -298,12 +294,11 @@ void move_robot(const RobotParams& rp, const MotionLimits& lim, RobotState& r, c
 // move_robot() for robots [0, 4k), four at a time in AVX2 lanes: the same operations on each
 // lane (no fused multiply-add: -ffp-contract=off), every branch a per-lane select, so the same
 // bits. Gives 4k, where the scalar code goes on.
-using V4 = double __attribute__((vector_size(32)));
-using M4 = long long __attribute__((vector_size(32)));
-
-constexpr double kPi = 3.14159265358979323846;  // as wrap_angle() has it
-
-__attribute__((target("avx2"))) inline V4 splat4(double x) { return V4{x, x, x, x}; }
+using lanes4::any;
+using lanes4::M4;
+using lanes4::splat4;
+using lanes4::sqrt4;
+using lanes4::V4;
 
 __attribute__((target("avx2"))) inline V4 lanes(double a, double b, double c, double d) { return _mm256_setr_pd(a, b, c, d); }
 
@@ -311,8 +306,8 @@ __attribute__((target("avx2"))) inline V4 lanes(double a, double b, double c, do
 __attribute__((target("avx2"))) inline void clip_length4(V4& x, V4& y, const LengthLimit& l) {
   const V4 len_sq = x * x + y * y;
   const M4 above = len_sq > splat4(l.clip_above);
-  if (_mm256_movemask_pd(reinterpret_cast<__m256d>(above)) == 0) return;
-  const V4 len = _mm256_sqrt_pd(len_sq);
+  if (!any(above)) return;
+  const V4 len = sqrt4(len_sq);
   const M4 clip = above & (len > splat4(l.limit));
   const V4 scale = splat4(l.limit) / len;
   x = clip ? x * scale : x;
@@ -355,7 +350,7 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
     const M4 not_clear = (px < splat4(lim.bounds.lo.x)) | (px > splat4(lim.bounds.hi.x)) |
                          (py < splat4(lim.bounds.lo.y)) | (py > splat4(lim.bounds.hi.y)) |
                          (ax > splat4(lim.bounds.goal_x));
-    may_touch_static |= static_cast<std::uint32_t>(_mm256_movemask_pd(reinterpret_cast<__m256d>(not_clear))) << (4 * g);
+    may_touch_static |= std::uint32_t{lanes4::bits(not_clear)} << (4 * g);
     const V4 om = lanes(r[0].omega, r[1].omega, r[2].omega, r[3].omega);
     const V4 w_target = clamp4(lanes(cmd[0].omega, cmd[1].omega, cmd[2].omega, cmd[3].omega),
                                -rp.max_angular_speed, rp.max_angular_speed);
@@ -370,7 +365,7 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
     const V4 head = lanes(r[0].heading, r[1].heading, r[2].heading, r[3].heading);
     V4 turned = head + turn;
     const M4 wraps = (turned > splat4(kPi)) | (turned <= splat4(-kPi));
-    if (_mm256_movemask_pd(reinterpret_cast<__m256d>(wraps)) != 0) {
+    if (any(wraps)) {
       for (int k = 0; k < 4; ++k) turned[k] = wrap_angle(turned[k]);
     }
     const M4 turns = turn != splat4(0.0);
@@ -384,7 +379,7 @@ __attribute__((target("avx2"))) int move_robots_avx2(const RobotParams& rp, cons
       V4 st = turn * (1.0 - x2 * (1.0 / 6.0 - x2 * (1.0 / 120.0 - x2 * (1.0 / 5040.0))));
       const V4 size = turn < splat4(0.0) ? -turn : turn;
       const M4 large = size >= splat4(0.1);  // small_angle_cos_sin() takes std::cos and std::sin
-      if (_mm256_movemask_pd(reinterpret_cast<__m256d>(large & update)) != 0) {
+      if (any(large & update)) {
         for (int k = 0; k < 4; ++k) {
           double c, sn;
           small_angle_cos_sin(turn[k], c, sn);
@@ -1052,8 +1047,9 @@ struct L1Speed {
 template <class Speed>
 struct StepReach {
   const Model& m;
-  double dt, R, ball_reach, ball_touch, goal_x, step_bound;
-  Vec2 ball_lo, ball_hi, lo, hi;
+  double dt, R, ball_reach, ball_touch, step_bound;
+  Vec2 ball_lo, ball_hi;
+  RobotBounds robot;
 
   StepReach(const Model& model, const BallState& b)
       : m(model),
@@ -1061,12 +1057,10 @@ struct StepReach {
         R(model.robot.radius),
         ball_reach(Speed::of(b.vel) * dt + kSlack),
         ball_touch(model.ball_touch_reach),
-        goal_x(0.5 * model.field.length - R - model.field.goal_wall_thickness),
         step_bound(0.5 * model.robot.max_acceleration * dt * dt + kSlack),
         ball_lo(model.wall_min + Vec2{model.ball.radius, model.ball.radius}),
         ball_hi(model.wall_max - Vec2{model.ball.radius, model.ball.radius}),
-        lo(model.wall_min + Vec2{R, R}),
-        hi(model.wall_max - Vec2{R, R}) {}
+        robot(model) {}
 
   // The ball can reach a wall or a goal (as near_goals() sees it).
   bool ball_at_static(const BallState& b) const {
@@ -1076,9 +1070,10 @@ struct StepReach {
   }
   double robot_reach(const RobotState& r) const { return Speed::of(r.vel) * dt + step_bound; }
   bool robot_at_wall(const RobotState& r, double ri) const {
-    return r.pos.x - ri <= lo.x || r.pos.x + ri >= hi.x || r.pos.y - ri <= lo.y || r.pos.y + ri >= hi.y;
+    return r.pos.x - ri <= robot.lo.x || r.pos.x + ri >= robot.hi.x || r.pos.y - ri <= robot.lo.y ||
+           r.pos.y + ri >= robot.hi.y;
   }
-  bool robot_at_goal(const RobotState& r, double ri) const { return std::abs(r.pos.x) + ri >= goal_x; }
+  bool robot_at_goal(const RobotState& r, double ri) const { return std::abs(r.pos.x) + ri >= robot.goal_x; }
   // The robot can touch the ball or see it with its kicker.
   bool robot_at_ball(const RobotState& r, double ri, const BallState& b) const {
     const double near = ball_touch + ri + ball_reach;
@@ -1142,8 +1137,7 @@ FreeParts free_parts(const Model& m, const State& state) {
       robots = false;
     } else if (at.robot_at_wall(r, reach[i])) {
       robots = false;
-      const bool in_box = r.pos.x >= at.lo.x && r.pos.x <= at.hi.x && r.pos.y >= at.lo.y && r.pos.y <= at.hi.y;
-      ball = ball && in_box;
+      ball = ball && at.robot.inside_walls(r.pos);
     }
     if (!robots && !ball) return {};
   }
@@ -1246,9 +1240,10 @@ int free_horizon(const Model& m, const State& state, const Commands& commands, i
   lasts(0.5 * m.field.length - m.field.goal_wall_thickness - rb - std::abs(b.pos.x), ball_q);
   lasts(0.5 * m.field.width + rb - std::abs(b.pos.y), ball_q);
   const double ball_touch = m.ball_touch_reach;
-  const Vec2 lo = m.wall_min + Vec2{R, R};
-  const Vec2 hi = m.wall_max - Vec2{R, R};
-  const double goal_x = 0.5 * m.field.length - R - m.field.goal_wall_thickness;
+  const RobotBounds bounds(m);
+  const Vec2 lo = bounds.lo;
+  const Vec2 hi = bounds.hi;
+  const double goal_x = bounds.goal_x;
   double q[kMaxRobots];
   for (int i = 0; i < state.num_robots && steps > 0.0; ++i) {
     const RobotState& r = state.robots[i];

@@ -40,9 +40,10 @@ inline Vec2 unit_from_angle(double angle) { return {std::cos(angle), std::sin(an
 constexpr Vec2 rotate(Vec2 a, double c, double s) { return {c * a.x - s * a.y, s * a.x + c * a.y}; }
 inline Vec2 rotate(Vec2 a, double angle) { return rotate(a, std::cos(angle), std::sin(angle)); }
 
+inline constexpr double kPi = 3.14159265358979323846;
+
 // Wraps an angle to (-pi, pi].
 inline double wrap_angle(double a) {
-  constexpr double kPi = 3.14159265358979323846;
   constexpr double kTwoPi = 2.0 * kPi;
   if (a > kPi || a <= -kPi) {
     a = std::remainder(a, kTwoPi);

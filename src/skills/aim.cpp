@@ -5,11 +5,8 @@
 #include <limits>
 
 #include "common/cpu.hpp"
+#include "common/lanes4.hpp"
 #include "sim/step.hpp"
-
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 
 namespace sslrl::skills {
 
@@ -60,22 +57,18 @@ namespace aim_detail {
 namespace {
 
 #if defined(__x86_64__)
-// Four lanes of doubles and their comparison masks (GCC's vector extensions: the operators
-// work lane by lane with the scalar operator's IEEE semantics; `m ? a : b` picks per lane).
-using V4 = double __attribute__((vector_size(32)));
-using M4 = long long __attribute__((vector_size(32)));
-
-__attribute__((target("avx2"))) inline V4 splat(double x) { return V4{x, x, x, x}; }
-
-__attribute__((target("avx2"))) inline V4 sqrt4(V4 x) { return _mm256_sqrt_pd(x); }
+using lanes4::M4;
+using lanes4::splat4;
+using lanes4::sqrt4;
+using lanes4::V4;
 
 // sim::time_to_cover's branches as lane masks, a > 0 (the caller takes a <= 0 apart).
 __attribute__((target("avx2"))) inline V4 time_to_cover4(V4 v, double a, V4 d) {
-  const V4 disc = v * v - splat(2.0 * a) * d;
-  const V4 t = (v - sqrt4(disc)) / splat(a);
-  const M4 stops = disc < splat(0.0);
-  const M4 there = d <= splat(0.0);
-  return there ? splat(0.0) : stops ? splat(std::numeric_limits<double>::infinity()) : t;
+  const V4 disc = v * v - splat4(2.0 * a) * d;
+  const V4 t = (v - sqrt4(disc)) / splat4(a);
+  const M4 stops = disc < splat4(0.0);
+  const M4 there = d <= splat4(0.0);
+  return there ? splat4(0.0) : stops ? splat4(std::numeric_limits<double>::infinity()) : t;
 }
 
 // reach(v, time, accel, max_speed, sign) for four times, accel > 0.
@@ -84,9 +77,9 @@ __attribute__((target("avx2"))) inline V4 reach4(double v, V4 time, double accel
   const double v0 = s * v;
   const double top = std::max(max_speed, v0);
   const double t1 = (top - v0) / accel;
-  const V4 speeding = splat(s) * (splat(v0) * time + splat(0.5 * accel) * time * time);
-  const V4 cruising = splat(s) * (splat(v0 * t1 + 0.5 * accel * t1 * t1) + splat(top) * (time - splat(t1)));
-  return time <= splat(0.0) ? splat(0.0) : time <= splat(t1) ? speeding : cruising;
+  const V4 speeding = splat4(s) * (splat4(v0) * time + splat4(0.5 * accel) * time * time);
+  const V4 cruising = splat4(s) * (splat4(v0 * t1 + 0.5 * accel * t1 * t1) + splat4(top) * (time - splat4(t1)));
+  return time <= splat4(0.0) ? splat4(0.0) : time <= splat4(t1) ? speeding : cruising;
 }
 
 // keeper_margin() for the aims (target_x, ys[i]), four at a time: its expressions and
@@ -102,37 +95,37 @@ __attribute__((target("avx2"))) int keeper_margins_avx2(const sim::Model& model,
   const double a = model.robot.max_acceleration;
   const double vmax = model.robot.max_speed;
   const double body = model.robot.radius + model.ball.radius;
-  const V4 inf = splat(std::numeric_limits<double>::infinity());
+  const V4 inf = splat4(std::numeric_limits<double>::infinity());
   int i = 0;
   for (; i + 4 <= n; i += 4) {
-    const V4 ly = V4{ys[i], ys[i + 1], ys[i + 2], ys[i + 3]} - splat(ball.y);
-    const V4 cross_y = splat(ball.y) + ly * splat(f);
-    const V4 len = sqrt4(splat(lx * lx) + ly * ly);
+    const V4 ly = V4{ys[i], ys[i + 1], ys[i + 2], ys[i + 3]} - splat4(ball.y);
+    const V4 cross_y = splat4(ball.y) + ly * splat4(f);
+    const V4 len = sqrt4(splat4(lx * lx) + ly * ly);
     // kicked(): the ball's velocity along the line, then ball_time_to_distance() over len f.
-    const V4 vx = splat(lx) / len * splat(kick_speed);
-    const V4 vy = ly / len * splat(kick_speed);
-    const V4 left = len * splat(f);
+    const V4 vx = splat4(lx) / len * splat4(kick_speed);
+    const V4 vy = ly / len * splat4(kick_speed);
+    const V4 left = len * splat4(f);
     const V4 speed = sqrt4(vx * vx + vy * vy);
-    const V4 roll = splat(roll_speed) < speed ? splat(roll_speed) : speed;
+    const V4 roll = splat4(roll_speed) < speed ? splat4(roll_speed) : speed;
     // The sliding phase first, if any (rolling_deceleration > 0: see keeper_margins()).
     const double rd = bp.rolling_deceleration;
-    V4 t = splat(0.0) + time_to_cover4(roll, rd, left);
+    V4 t = splat4(0.0) + time_to_cover4(roll, rd, left);
     if (bp.sliding_deceleration > 0.0) {
       const double sd = bp.sliding_deceleration;
-      const V4 d_slide = (speed * speed - roll * roll) / splat(2.0 * sd);
+      const V4 d_slide = (speed * speed - roll * roll) / splat4(2.0 * sd);
       const V4 sliding_only = time_to_cover4(speed, sd, left);
-      const V4 then_rolling = (speed - roll) / splat(sd) + time_to_cover4(roll, rd, left - d_slide);
+      const V4 then_rolling = (speed - roll) / splat4(sd) + time_to_cover4(roll, rd, left - d_slide);
       t = speed > roll ? (left <= d_slide ? sliding_only : then_rolling) : t;
     }
-    const M4 finite = (t - t) == splat(0.0);
-    const V4 rt = splat(reaction_time);
-    const V4 drift = splat(keeper.pos.y) + splat(keeper.vel.y) * (rt < t ? rt : t);
+    const M4 finite = (t - t) == splat4(0.0);
+    const V4 rt = splat4(reaction_time);
+    const V4 drift = splat4(keeper.pos.y) + splat4(keeper.vel.y) * (rt < t ? rt : t);
     const V4 late = t - rt;
-    const V4 moving = splat(0.0) < late ? late : splat(0.0);
+    const V4 moving = splat4(0.0) < late ? late : splat4(0.0);
     const V4 hi = drift + reach4(keeper.vel.y, moving, a, vmax, +1);
     const V4 lo = drift + reach4(keeper.vel.y, moving, a, vmax, -1);
-    const V4 above = cross_y - (hi + splat(body));
-    const V4 below = (lo - splat(body)) - cross_y;
+    const V4 above = cross_y - (hi + splat4(body));
+    const V4 below = (lo - splat4(body)) - cross_y;
     const V4 m = finite ? (above < below ? below : above) : inf;
     for (int k = 0; k < 4; ++k) out[i + k] = m[k];
   }
