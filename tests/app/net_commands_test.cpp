@@ -92,7 +92,16 @@ class Process {
   bool exited_ = false;
 };
 
-std::uint16_t free_udp_port() { return net::UdpSocket::bind({net::kLoopback, 0}).local_port(); }
+// A free loopback UDP port for a client to bind, held bound until release(). A port that is
+// only looked up and closed at once can be handed straight back by the kernel to a process
+// started next for a socket of its own on port 0 (a server's grSim port once took the vision
+// port a test had just picked, and play could not bind it), so a test releases it only after
+// the server it starts has bound all of its ports.
+struct ReservedPort {
+  net::UdpSocket socket = net::UdpSocket::bind({net::kLoopback, 0});
+  std::uint16_t port = socket.local_port();
+  void release() { socket = net::UdpSocket(); }
+};
 
 // The integer after `key` and one ' ' or '=' in `text` ("malformed 3", "blue=10301"), or -1.
 // (No std::regex: GCC 12 warns inside it under the sanitizer build's -O2.)
@@ -114,9 +123,13 @@ struct Server {
 };
 
 // Starts sslrl sim-server on loopback with every port free; vision unicast to a free port.
-Server start_server(const testing::ScratchDir& dir, std::vector<std::string> extra) {
+// The reserved ports (the vision port and the test's `held` ones) are released once the server
+// has bound its own, for the clients the test starts next.
+Server start_server(const testing::ScratchDir& dir, std::vector<std::string> extra,
+                    std::initializer_list<ReservedPort*> held = {}) {
   Server s;
-  s.vision = free_udp_port();
+  ReservedPort vision;
+  s.vision = vision.port;
   std::vector<std::string> args = {"sim-server", "--localhost", "--vision-address", "127.0.0.1:" + std::to_string(s.vision),
                                    "--control-port", "0", "--blue-port", "0", "--yellow-port", "0", "--grsim-port", "0"};
   // Tracked vision stays off the official multicast port unless a test asks for it (another
@@ -133,6 +146,8 @@ Server start_server(const testing::ScratchDir& dir, std::vector<std::string> ext
     s.yellow = static_cast<int>(number_after(ports, "yellow"));
     s.grsim = static_cast<int>(number_after(ports, "grsim"));
   }
+  vision.release();
+  for (ReservedPort* p : held) p->release();
   return s;
 }
 
@@ -165,10 +180,14 @@ TEST(NetCommands, HandcodedShooterScoresThroughTheUdpPath) {
 
 TEST(NetCommands, VisionOverMulticastOnLoopbackReachesPlay) {
   testing::ScratchDir dir;
-  const std::uint16_t port = free_udp_port();
+  ReservedPort reserved;
+  const std::uint16_t port = reserved.port;
+  reserved.release();
   const std::string group = "224.5.23.2:" + std::to_string(port);
+  // The probe also holds the port (as ReservedPort would) until the server has bound its own.
+  net::UdpSocket probe;
   try {
-    net::UdpSocket probe = net::UdpSocket::multicast_receiver({0xE0051702, port}, net::kLoopback);
+    probe = net::UdpSocket::multicast_receiver({0xE0051702, port}, net::kLoopback);
   } catch (const std::system_error& e) {
     GTEST_SKIP() << "no multicast on loopback here: " << e.what();
   }
@@ -177,6 +196,7 @@ TEST(NetCommands, VisionOverMulticastOnLoopbackReachesPlay) {
                                  "2.0,0", "--speed", "4", "--duration", "120", "--tracked-address", "none"});
   const auto text = server.wait_for_text("ports: control=", 10s);
   ASSERT_TRUE(text) << server.err();
+  probe = net::UdpSocket();
   Process play(dir, "play", {"play", "--vision", group, "--vision-interface", "127.0.0.1", "--control",
                              port_arg(static_cast<int>(number_after(text->substr(text->find("ports: ")), "blue"))),
                              "--until-goal", "--duration", "60"});
@@ -487,13 +507,15 @@ double min_ball_distance(const std::vector<Seen>& s, double from, double to) {
 TEST(NetCommands, PlayObeysARefereeSequenceOfHaltStopAndNormalStart) {
   testing::ScratchDir dir;
   const std::string log = dir.file("server.log");
-  const std::uint16_t referee_port = free_udp_port();
+  ReservedPort referee;
+  const std::uint16_t referee_port = referee.port;
   // Simulated seconds: HALT while play starts, STOP (the robot walks toward the ball), HALT
   // while it walks, STOP again, then NORMAL_START (the shot).
   const double stop1 = 1.0, halt = 3.5, stop2 = 6.0, start = 8.0;
   Server server = start_server(dir, {"--field", "div_b", "--blue", "1", "--yellow", "0", "--ball", "1.5,0", "--speed", "2",
                                      "--duration", "120", "--log", log, "--referee",
-                                     "0:HALT,1:STOP,3.5:HALT,6:STOP,8:NORMAL_START", "--referee-address", port_arg(referee_port)});
+                                     "0:HALT,1:STOP,3.5:HALT,6:STOP,8:NORMAL_START", "--referee-address", port_arg(referee_port)},
+                                {&referee});
   ASSERT_GT(server.blue, 0) << server.process->err();
   Process play(dir, "play", {"play", "--vision", vision_arg(server), "--control", port_arg(server.blue), "--referee",
                              port_arg(referee_port), "--until-goal", "--duration", "60"});
@@ -527,10 +549,12 @@ TEST(NetCommands, PlayObeysARefereeSequenceOfHaltStopAndNormalStart) {
 TEST(NetCommands, PlayAttacksTheGoalTheRefereeOrAttackOptionGives) {
   testing::ScratchDir dir;
   // blue_team_on_positive_half = true: blue defends +x and attacks -x.
-  const std::uint16_t referee_port = free_udp_port();
+  ReservedPort referee;
+  const std::uint16_t referee_port = referee.port;
   Server server = start_server(dir, {"--field", "div_b", "--blue", "1", "--yellow", "0", "--ball", "-2.0,0.3", "--speed", "4",
                                      "--duration", "120", "--referee", "0:NORMAL_START", "--referee-address",
-                                     port_arg(referee_port), "--blue-attacks", "-x", "--log", dir.file("server.log")});
+                                     port_arg(referee_port), "--blue-attacks", "-x", "--log", dir.file("server.log")},
+                                {&referee});
   ASSERT_GT(server.blue, 0) << server.process->err();
   Process play(dir, "play", {"play", "--vision", vision_arg(server), "--control", port_arg(server.blue), "--referee",
                              port_arg(referee_port), "--until-goal", "--duration", "60"});
