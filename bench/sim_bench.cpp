@@ -46,8 +46,10 @@ State scene(const Model& m, int blue, int yellow) {
   return s;
 }
 
-void run_scene(benchmark::State& bs, FieldPreset field, int blue, int yellow) {
-  const Model m = make_model(field);
+void run_scene(benchmark::State& bs, FieldPreset field, int blue, int yellow,
+               FreeMotion free_motion = FreeMotion::substeps) {
+  Model m = make_model(field);
+  m.free_motion = free_motion;
   const State start = scene(m, blue, yellow);
   State s = start;
   Commands c;
@@ -68,6 +70,12 @@ void run_scene(benchmark::State& bs, FieldPreset field, int blue, int yellow) {
 }
 
 void BM_Step_OneRobotAndBall(benchmark::State& bs) { run_scene(bs, FieldPreset::div_b, 1, 0); }
+// The same scene in a planner's model (Model::free_motion = closed_form): a control step with
+// nothing within reach is one closed-form move per body. What the world's step would cost if
+// it took free steps in closed form too (docs/performance.md: it does not).
+void BM_Step_OneRobotAndBall_ClosedForm(benchmark::State& bs) {
+  run_scene(bs, FieldPreset::div_b, 1, 0, FreeMotion::closed_form);
+}
 void BM_Step_ShooterKeeperAndBall(benchmark::State& bs) { run_scene(bs, FieldPreset::div_b, 1, 1); }
 void BM_Step_6v6(benchmark::State& bs) { run_scene(bs, FieldPreset::div_b, 6, 6); }
 void BM_Step_11v11(benchmark::State& bs) { run_scene(bs, FieldPreset::div_a, 11, 11); }
@@ -143,6 +151,7 @@ void BM_Baseline_PlainLoop(benchmark::State& bs) {
 
 BENCHMARK(BM_Baseline_PlainLoop);
 BENCHMARK(BM_Step_OneRobotAndBall);
+BENCHMARK(BM_Step_OneRobotAndBall_ClosedForm);
 BENCHMARK(BM_Step_ShooterKeeperAndBall);
 BENCHMARK(BM_Step_6v6);
 BENCHMARK(BM_Step_11v11);
