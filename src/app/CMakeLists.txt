@@ -57,12 +57,12 @@ target_link_libraries(sslrl_app_lib
   PUBLIC sslrl::sim sslrl::tasks sslrl::rl sslrl::io sslrl::web sslrl::net sslrl::dist CLI11::CLI11 benchmark::benchmark nlohmann_json::nlohmann_json fmt::fmt
   PRIVATE sslrl::options tomlplusplus::tomlplusplus)
 # The command-line layer (options, configs, reports, files, the commands' set-up) at -O1 in the
-# Release build and the sanitizer build (RelWithDebInfo): no hot path lives here (a step, a
-# decision and a back-propagation are in sim, skills, tasks and rl, at -O3 / -O2), the values are
-# the same bits at any level (-ffp-contract=off, SSE2, no -ffast-math), and its units, the
-# heaviest of the build (toml++, nlohmann::json, fmt and CLI11 in one), compile in about 0.65x
-# the time (docs/performance.md, "Building and testing").
-set(SSLRL_APP_OPT $<$<CONFIG:Release>:-O1> $<$<CONFIG:RelWithDebInfo>:-O1>)
+# Release build: no hot path lives here (a step, a decision and a back-propagation are in sim,
+# skills, tasks and rl, at -O3), the values are the same bits at any level (-ffp-contract=off,
+# SSE2, no -ffast-math), and its units, the heaviest of the build (toml++, nlohmann::json, fmt
+# and CLI11 in one), compile with GCC in about 0.65x the time (docs/performance.md, "Building
+# and testing"). The sanitizer build keeps -O2: clang with ASan took as long at -O1.
+set(SSLRL_APP_OPT $<$<CONFIG:Release>:-O1>)
 target_compile_options(sslrl_app_lib PRIVATE ${SSLRL_APP_OPT})
 # Multi-config generators have no CMAKE_BUILD_TYPE; the generator expression covers both.
 target_compile_definitions(sslrl_app_lib PRIVATE

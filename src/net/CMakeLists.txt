@@ -39,10 +39,10 @@ set_target_properties(sslrl_net_proto PROPERTIES POSITION_INDEPENDENT_CODE ON UN
 if(SSLRL_SANITIZE)
   target_compile_options(sslrl_net_proto PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
 endif()
-# In the sanitizer build (RelWithDebInfo) the generated code at -O1, the level libFuzzer's
-# documentation suggests: 0.7x the compile time of its 17 files, the heaviest after the app layer.
-# The Release build keeps -O3 for the decoders of every vision frame.
-target_compile_options(sslrl_net_proto PRIVATE $<$<CONFIG:RelWithDebInfo>:-O1>)
+# The generated code at -O1 in the Release build: its 17 files, compiled one by one, took 66 s of
+# CPU at -O3 and compile in about 0.7x the time; encoding and decoding a vision frame stay within
+# 5 % (BM_VisionFrame*, docs/performance.md, "Building and testing").
+target_compile_options(sslrl_net_proto PRIVATE $<$<CONFIG:Release>:-O1>)
 
 add_library(sslrl_net
   bridge.cpp
